@@ -1,0 +1,66 @@
+"""The ``cablerobot`` command-line tool.
+
+Conventions shared by every command: a robot is a YAML path or a preset name; ``--json`` prints one
+JSON document on stdout; SI units, angles in radians unless ``--degrees`` is given; an error is one
+line ``error: …`` on stderr with exit code 2.
+
+Commands live in the modules listed in :data:`COMMAND_MODULES`, each with a ``register(group)``
+function; add a module there to add commands.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from typing import Any
+
+import click
+
+from cablerobot import __version__
+from cablerobot.errors import CableRobotError
+
+#: Modules that add commands to the ``cablerobot`` group (each defines ``register(group)``).
+COMMAND_MODULES = [
+    "cablerobot.cli.parallel",
+    "cablerobot.cli.demo",
+]
+
+
+class _Group(click.Group):
+    """Click group that reports every error as one line on stderr: ``error: …``.
+
+    Usage errors and cablerobot's own errors exit with code 2, an interrupted run with 130.
+    """
+
+    def main(self, *args: Any, **kwargs: Any) -> Any:
+        kwargs["standalone_mode"] = False
+        try:
+            rc = super().main(*args, **kwargs)
+        except click.UsageError as exc:
+            where = f"{exc.ctx.command_path}: " if exc.ctx is not None else ""
+            click.echo(f"error: {where}{exc.format_message()}", err=True)
+            sys.exit(2)
+        except click.ClickException as exc:
+            click.echo(f"error: {exc.format_message()}", err=True)
+            sys.exit(exc.exit_code)
+        except CableRobotError as exc:
+            click.echo(f"error: {exc}", err=True)
+            sys.exit(2)
+        except click.Abort:
+            click.echo("error: interrupted", err=True)
+            sys.exit(130)
+        sys.exit(rc if isinstance(rc, int) else 0)
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="cablerobot")
+def main() -> None:
+    """Model, simulate, control and analyse cable-driven parallel and continuum robots.
+
+    ROBOT arguments take a YAML robot file or a preset name (see `cablerobot presets`).
+    All values are SI (m, rad, kg, N, s).
+    """
+
+
+for _name in COMMAND_MODULES:
+    importlib.import_module(_name).register(main)

@@ -1,0 +1,63 @@
+"""Helpers shared by the command modules: robot loading, pose options, JSON output."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import click
+import numpy as np
+
+from cablerobot.parallel.robot import ParallelRobot
+from cablerobot.robotfile import load_parallel_robot
+
+
+def parallel_robot(source: str) -> ParallelRobot:
+    """Load the ROBOT argument of a parallel-robot command (errors reach the user as one line)."""
+    return load_parallel_robot(source)
+
+
+def pose_from_cli(values: tuple[float, ...], degrees: bool) -> np.ndarray:
+    """A pose ``[x, y, z, roll, pitch, yaw]`` from the command line (angles converted if degrees)."""
+    pose = np.array(values, dtype=float)
+    if degrees:
+        pose[3:] = np.radians(pose[3:])
+    return pose
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Convert numpy values to plain Python for JSON; non-finite floats become ``None``."""
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return to_jsonable(obj.item())
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def echo_json(obj: Any) -> None:
+    """Print ``obj`` as one JSON document on stdout."""
+    click.echo(json.dumps(to_jsonable(obj), allow_nan=False))
+
+
+#: ``--pose X Y Z ROLL PITCH YAW``.
+pose_option = click.option(
+    "--pose",
+    nargs=6,
+    type=float,
+    required=True,
+    metavar="X Y Z ROLL PITCH YAW",
+    help="Platform pose: position of P in the base frame (m) and roll, pitch, yaw (rad).",
+)
+#: ``--degrees``.
+degrees_option = click.option(
+    "--degrees", is_flag=True, help="Read the typed roll, pitch and yaw in degrees."
+)
+#: ``--json``.
+json_option = click.option("--json", "as_json", is_flag=True, help="Print JSON on stdout.")

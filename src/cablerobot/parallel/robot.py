@@ -1,0 +1,211 @@
+"""The parallel robot object: a frozen description built from a robot file, with thin methods that
+call the vectorised models of :mod:`~cablerobot.parallel.geometry` and
+:mod:`~cablerobot.parallel.forward`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobot.parallel import geometry
+from cablerobot.parallel.forward import ForwardGeometryResult, ForwardGeometrySolver
+from cablerobot.spatial import FloatArray
+
+
+def _frozen(values: ArrayLike) -> FloatArray:
+    arr = np.array(values, dtype=np.float64)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class Cable:
+    """One cable of a parallel robot.
+
+    Attributes
+    ----------
+    name : str
+        Label used in reports.
+    exit_point : ndarray, shape (3,)
+        ``A_i``: where the cable leaves the frame, in Fb (m).
+    anchor_point : ndarray, shape (3,)
+        ``B_i``: where the cable is attached to the platform, in Fp (m).
+    tension_min, tension_max : float
+        Admissible tension range (N), ``0 ≤ tension_min ≤ tension_max`` (``inf``: no upper bound).
+    """
+
+    name: str
+    exit_point: FloatArray
+    anchor_point: FloatArray
+    tension_min: float = 0.0
+    tension_max: float = float("inf")
+
+
+@dataclass(frozen=True)
+class Platform:
+    """Rigid moving platform.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg), > 0.
+    center_of_mass : ndarray, shape (3,)
+        ``s_G``: centre of mass in Fp, relative to P (m).
+    inertia : ndarray, shape (3, 3)
+        ``I_G``: inertia tensor about the centre of mass, in Fp (kg·m²), symmetric positive definite.
+    """
+
+    mass: float
+    center_of_mass: FloatArray
+    inertia: FloatArray
+
+
+@dataclass(frozen=True)
+class ParallelRobot:
+    """A cable-driven parallel robot with a 6-DoF platform.
+
+    Build one with :func:`cablerobot.load_robot` (from a YAML file or a preset) or directly.
+
+    Attributes
+    ----------
+    name : str
+        Robot name.
+    cables : tuple of Cable
+        The m ≥ 6 cables, in the order used by every array ``(..., m)``.
+    platform : Platform
+        The moving platform.
+    home_pose : ndarray, shape (6,)
+        A pose inside the workspace, used as the default starting point of the forward geometric
+        model (m, rad).
+    description : str
+        Free text from the robot file.
+    source : str
+        File path or ``preset:NAME`` the robot was loaded from (``""`` if built in code).
+    """
+
+    name: str
+    cables: tuple[Cable, ...]
+    platform: Platform
+    home_pose: FloatArray = field(default_factory=lambda: _frozen(np.zeros(6)))
+    description: str = ""
+    source: str = ""
+
+    @property
+    def num_cables(self) -> int:
+        """Number of cables m."""
+        return len(self.cables)
+
+    @property
+    def degree_of_redundancy(self) -> int:
+        """``m − 6``: how many more cables than platform degrees of freedom."""
+        return self.num_cables - 6
+
+    @cached_property
+    def exit_points(self) -> FloatArray:
+        """``A_i`` stacked, shape (m, 3), Fb (m)."""
+        return _frozen([c.exit_point for c in self.cables])
+
+    @cached_property
+    def anchor_points(self) -> FloatArray:
+        """``B_i`` stacked, shape (m, 3), Fp (m)."""
+        return _frozen([c.anchor_point for c in self.cables])
+
+    @cached_property
+    def tension_min(self) -> FloatArray:
+        """Lower tension bounds, shape (m,) (N)."""
+        return _frozen([c.tension_min for c in self.cables])
+
+    @cached_property
+    def tension_max(self) -> FloatArray:
+        """Upper tension bounds, shape (m,) (N); ``inf`` where unbounded."""
+        return _frozen([c.tension_max for c in self.cables])
+
+    def inverse_geometry(self, pose: ArrayLike) -> geometry.CableGeometry:
+        """Cable lengths, unit vectors and wrench matrix for poses ``(..., 6)``; see
+        :func:`cablerobot.parallel.geometry.inverse_geometry`."""
+        return geometry.inverse_geometry(self.exit_points, self.anchor_points, pose)
+
+    def cable_lengths(self, pose: ArrayLike) -> FloatArray:
+        """Cable lengths ``(..., m)`` (m) for poses ``(..., 6)``."""
+        return self.inverse_geometry(pose).lengths
+
+    def wrench_matrix(self, pose: ArrayLike) -> FloatArray:
+        """Wrench matrix ``W`` ``(..., 6, m)`` for poses ``(..., 6)``."""
+        return self.inverse_geometry(pose).wrench_matrix
+
+    def jacobian(self, pose: ArrayLike) -> FloatArray:
+        """Kinematic Jacobian ``J = −Wᵀ`` ``(..., m, 6)`` for poses ``(..., 6)``; ``l̇ = J v``."""
+        return self.inverse_geometry(pose).jacobian
+
+    def cable_velocities(self, pose: ArrayLike, twist: ArrayLike) -> FloatArray:
+        """Cable length rates ``l̇ = J v`` ``(..., m)`` (m/s) for a twist ``[ṗ ; ω]`` in Fb
+        ``(..., 6)``; positive when a cable unwinds."""
+        return geometry.cable_velocities(self.exit_points, self.anchor_points, pose, twist)
+
+    def gravity_wrench(
+        self,
+        pose: ArrayLike,
+        mass: float | None = None,
+        center_of_mass: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Gravity wrench ``(..., 6)`` about P in Fb (N, N·m); defaults to the platform's own mass
+        and centre of mass."""
+        return geometry.gravity_wrench(
+            pose,
+            self.platform.mass if mass is None else mass,
+            self.platform.center_of_mass if center_of_mass is None else center_of_mass,
+        )
+
+    def forward_solver(self, **options: Any) -> ForwardGeometrySolver:
+        """A warm-started forward-geometry solver for this robot, starting at :attr:`home_pose`.
+
+        Keyword options are those of :class:`~cablerobot.parallel.forward.ForwardGeometrySolver`.
+        """
+        return ForwardGeometrySolver(
+            self.exit_points, self.anchor_points, initial_guess=self.home_pose, **options
+        )
+
+    def forward_geometry(
+        self, lengths: ArrayLike, guess: ArrayLike | None = None, **options: Any
+    ) -> ForwardGeometryResult:
+        """Pose ``(6,)`` from cable lengths ``(m,)`` (raises on failure); see
+        :meth:`ForwardGeometrySolver.solve`."""
+        return self.forward_solver(**options).solve(lengths, guess)
+
+    def summary(self) -> str:
+        """A readable multi-line description (what ``cablerobot info`` prints)."""
+        return _summary(self)
+
+
+def _summary(robot: ParallelRobot) -> str:
+    """Multi-line text summary of a parallel robot (used by ``cablerobot info``)."""
+    geo = robot.inverse_geometry(robot.home_pose)
+    upward = bool(np.all(geo.unit_vectors[:, 2] > 0.0))
+    kind = "suspended (every cable pulls upwards)" if upward else "not suspended"
+    lo, hi = robot.exit_points.min(axis=0), robot.exit_points.max(axis=0)
+    p = robot.platform
+    lines = [
+        f"{robot.name} — cable-driven parallel robot ({robot.source or 'built in code'})",
+        f"  cables: {robot.num_cables}, platform DoF: 6, degree of redundancy: "
+        f"{robot.degree_of_redundancy}; {kind} at the home pose",
+        f"  exit points span x [{lo[0]:.3f}, {hi[0]:.3f}], y [{lo[1]:.3f}, {hi[1]:.3f}], "
+        f"z [{lo[2]:.3f}, {hi[2]:.3f}] m",
+        f"  platform: mass {p.mass:g} kg, centre of mass {p.center_of_mass.tolist()} m (Fp), "
+        f"inertia diag {np.diag(p.inertia).tolist()} kg·m²",
+        f"  home pose: {robot.home_pose.tolist()} (m, rad)",
+        f"  {'cable':>6} {'exit point A_i (Fb, m)':>26} {'anchor B_i (Fp, m)':>24} "
+        f"{'tension (N)':>18} {'length at home (m)':>19}",
+    ]
+    for c, length in zip(robot.cables, geo.lengths, strict=True):
+        a = ", ".join(f"{v:.3f}" for v in c.exit_point)
+        b = ", ".join(f"{v:.3f}" for v in c.anchor_point)
+        t = f"[{c.tension_min:g}, {c.tension_max:g}]"
+        lines.append(f"  {c.name:>6} {a:>26} {b:>24} {t:>18} {length:19.4f}")
+    if robot.description:
+        lines.append(f"  {robot.description}")
+    return "\n".join(lines)

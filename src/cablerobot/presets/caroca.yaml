@@ -1,0 +1,42 @@
+# CAROCA, suspended configuration, with the ROCKET moving platform (Picard et al., ASME IDETC 2018,
+# DETC2018-85304). All values in SI units: m, rad, kg, N, kg m^2.
+kind: parallel
+name: caroca
+description: >
+  CAROCA suspended cable-driven parallel robot (IRT Jules Verne), 8 cables, 7 m x 4 m x 3 m frame,
+  ROCKET moving platform 1.5 m x 1.5 m x 1 m, 366 kg (Picard et al. 2018). Exit points from the
+  CASPR model CAROCA_cables.xml (cable set "original"); anchor points keep CASPR's crossing pattern
+  scaled to the 1.5 x 1.5 x 1 m platform (REFERENCE.md section 3).
+
+# Centre of the study's test trajectory: C = (0, 0, 1.3) m with A = (-0.3, -1.4, 0.8) m
+# (REFERENCE.md section 3); the forward geometric model starts here by default.
+home_pose: [0.0, 0.0, 1.3, 0.0, 0.0, 0.0]
+
+cables:
+  # exit_point A_i: CASPR CAROCA_cables.xml, all pulleys at z = 3.221 m (cable 7's x written 1.359
+  #   there; the symmetric 1.350 is used). Frame: x along the 4 m width, y along the 7 m length.
+  # anchor_point B_i: CASPR's small-platform anchors (+-0.16/0.13, +-0.14/0.21, +-0.105) scaled to
+  #   the platform's half-sizes: x +-0.75/+-0.61, y +-0.50/+-0.75, z +-0.5.
+  # tension_min: 0 N, cables only pull (a positive floor is a controller choice, not a limit).
+  # tension_max: 9 200 N, the steady tension the drive can hold at nominal torque:
+  #   15.34 N m x reduction 40 / winch radius 0.06 m = 10 227 N, less a 10 % margin for friction.
+  - {name: "1", exit_point: [ 1.659, -2.850, 3.221], anchor_point: [ 0.75,  0.50,  0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "2", exit_point: [ 1.350, -3.159, 3.221], anchor_point: [-0.61, -0.75, -0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "3", exit_point: [-1.350, -3.159, 3.221], anchor_point: [ 0.61, -0.75,  0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "4", exit_point: [-1.659, -2.850, 3.221], anchor_point: [-0.75,  0.50, -0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "5", exit_point: [-1.659,  2.850, 3.221], anchor_point: [-0.75, -0.50,  0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "6", exit_point: [-1.350,  3.159, 3.221], anchor_point: [ 0.61,  0.75, -0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "7", exit_point: [ 1.350,  3.159, 3.221], anchor_point: [-0.61,  0.75,  0.5], tension_min: 0.0, tension_max: 9200.0}
+  - {name: "8", exit_point: [ 1.659,  2.850, 3.221], anchor_point: [ 0.75, -0.50, -0.5], tension_min: 0.0, tension_max: 9200.0}
+
+platform:
+  # 366 kg: the ROCKET moving platform (Picard 2018, section 2.1).
+  mass: 366.0
+  # The study gives no centre of mass; P is the geometric centre and we put G there.
+  center_of_mass: [0.0, 0.0, 0.0]
+  # The study gives no inertia: a homogeneous 1.5 x 1.5 x 1 m box of 366 kg,
+  # Ixx = Iyy = m (1.5^2 + 1^2) / 12 = 99.1, Izz = m (1.5^2 + 1.5^2) / 12 = 137.3 kg m^2.
+  inertia:
+    - [99.1, 0.0, 0.0]
+    - [0.0, 99.1, 0.0]
+    - [0.0, 0.0, 137.3]

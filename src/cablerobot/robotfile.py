@@ -1,0 +1,169 @@
+"""Loading robot description files (YAML), with validation.
+
+A robot file is a YAML mapping. Its ``kind`` key (``parallel``, the default, or ``continuum``) picks
+the schema it is checked against; every problem is reported with the file, the key path, the value
+found and what was expected (:class:`~cablerobot.errors.RobotFileError`). Robots are given either as
+a path or as the name of a preset shipped in ``cablerobot/presets`` (see :func:`available_presets`).
+
+Schemas live beside the robots they describe: :mod:`cablerobot.parallel.schema` and
+:mod:`cablerobot.continuum.schema`. Each exposes ``build(data, origin)`` returning the robot object.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from collections.abc import Callable, Mapping
+from importlib import resources
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from cablerobot.errors import Problem, RobotFileError
+
+if TYPE_CHECKING:
+    from cablerobot.parallel.robot import ParallelRobot
+
+#: Schema module for each value of the ``kind`` key; each defines ``build(data, origin)``.
+KINDS: dict[str, str] = {
+    "parallel": "cablerobot.parallel.schema",
+    "continuum": "cablerobot.continuum.schema",
+}
+DEFAULT_KIND = "parallel"
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def available_presets() -> list[str]:
+    """Names of the robot presets shipped with the package, sorted."""
+    folder = resources.files("cablerobot") / "presets"
+    return sorted(p.name[: -len(".yaml")] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def read_robot_source(source: str | Path) -> tuple[str, str]:
+    """Return ``(origin, text)`` of a robot given as a file path or a preset name.
+
+    Raises
+    ------
+    RobotFileError
+        If ``source`` is neither an existing file nor a preset name.
+    """
+    path = Path(source)
+    if path.is_file():
+        try:
+            return str(path), path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise RobotFileError(str(path), [Problem("", f"cannot read the file ({exc})")]) from exc
+    name = str(source)
+    if name in available_presets():
+        text = (resources.files("cablerobot") / "presets" / f"{name}.yaml").read_text("utf-8")
+        return f"preset:{name}", text
+    presets = ", ".join(available_presets())
+    raise RobotFileError(
+        name, [Problem("", f"no such file, and not a preset name (presets: {presets})")]
+    )
+
+
+def parse_yaml(text: str, origin: str) -> dict[str, Any]:
+    """Parse YAML text into a mapping, reporting syntax errors with their line and column."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        what = getattr(exc, "problem", None) or str(exc)
+        raise RobotFileError(origin, [Problem("", f"invalid YAML: {where}{what}")]) from exc
+    if not isinstance(data, dict):
+        got = "an empty file" if data is None else f"a {type(data).__name__}"
+        raise RobotFileError(origin, [Problem("", f"expected a mapping of keys, got {got}")])
+    return data
+
+
+def load_robot(source: str | Path) -> Any:
+    """Load and validate a robot of any kind from a path or a preset name.
+
+    Parameters
+    ----------
+    source : str or Path
+        A YAML file path, or the name of a shipped preset (e.g. ``"caroca"``).
+
+    Returns
+    -------
+    ParallelRobot or ContinuumRobot
+        The robot object built by the schema of the file's ``kind``.
+
+    Raises
+    ------
+    RobotFileError
+        Listing every problem found, each with its key path, value and the expectation.
+    """
+    origin, text = read_robot_source(source)
+    return build_robot(parse_yaml(text, origin), origin)
+
+
+def build_robot(data: Mapping[str, Any], origin: str) -> Any:
+    """Validate an already-parsed robot mapping and build the robot object (see :func:`load_robot`)."""
+    kind = data.get("kind", DEFAULT_KIND)
+    if kind not in KINDS:
+        expected = " or ".join(repr(k) for k in KINDS)
+        raise RobotFileError(origin, [Problem("kind", f"got {kind!r}; expected {expected}")])
+    module = importlib.import_module(KINDS[kind])
+    build: Callable[[Mapping[str, Any], str], Any] = module.build
+    return build(data, origin)
+
+
+def load_parallel_robot(source: str | Path) -> ParallelRobot:
+    """Load a robot file and check that it describes a cable-driven parallel robot."""
+    from cablerobot.parallel.robot import ParallelRobot
+
+    robot = load_robot(source)
+    if not isinstance(robot, ParallelRobot):
+        origin = str(source)
+        raise RobotFileError(
+            origin, [Problem("kind", "expected a parallel robot (kind: parallel)")]
+        )
+    return robot
+
+
+def format_path(loc: tuple[int | str, ...]) -> str:
+    """Render a pydantic error location as a key path: ``("cables", 2, "x")`` → ``cables[2].x``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, float) and not math.isfinite(value):
+        return repr(value)
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def validate_model(model: type[M], data: Mapping[str, Any], origin: str) -> M:
+    """Validate ``data`` against a pydantic ``model``, converting errors to :class:`RobotFileError`.
+
+    Each pydantic error becomes one :class:`~cablerobot.errors.Problem` naming the key path, the
+    value found and pydantic's statement of what was expected.
+    """
+    try:
+        return model.model_validate(dict(data))
+    except ValidationError as exc:
+        problems = []
+        for err in exc.errors(include_url=False):
+            path = format_path(tuple(err["loc"]))
+            message = str(err["msg"])
+            if message.startswith("Value error, "):
+                message = message[len("Value error, ") :]
+            if err["type"] == "missing":
+                problems.append(Problem(path, "missing required key"))
+            elif err["type"] == "extra_forbidden":
+                problems.append(Problem(path, "unknown key"))
+            else:
+                problems.append(Problem(path, f"{message} (got {_describe(err['input'])})"))
+        raise RobotFileError(origin, problems) from exc
