@@ -94,6 +94,9 @@ class ParallelRobot:
     home_pose: FloatArray = field(default_factory=lambda: _frozen(np.zeros(6)))
     description: str = ""
     source: str = ""
+    # --- simulation attributes (drives, cable model, pulleys, sensors) go here ---
+
+    # --- control attributes go here ---
 
     @property
     def num_cables(self) -> int:

@@ -72,6 +72,9 @@ class ParallelRobotSpec(StrictModel):
     home_pose: Annotated[list[Finite], Len(6, 6)] | None = None
     cables: list[CableSpec]
     platform: PlatformSpec
+    # --- simulation sections (drives, cable model, pulleys, sensors) go here ---
+
+    # --- control section goes here ---
 
 
 def _semantic_problems(spec: ParallelRobotSpec) -> list[Problem]:
@@ -177,4 +180,6 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
         home_pose=home,
         description=spec.description.strip(),
         source=origin,
+        # --- simulation fields ---
+        # --- control fields ---
     )

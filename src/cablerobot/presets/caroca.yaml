@@ -40,3 +40,7 @@ platform:
     - [99.1, 0.0, 0.0]
     - [0.0, 99.1, 0.0]
     - [0.0, 0.0, 137.3]
+
+# --- simulation sections (drives, cable model, pulleys, sensors) ---
+
+# --- control section ---

@@ -1,0 +1,60 @@
+"""Small helpers shared by the benchmark modules: timing and the result row."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+
+@dataclass
+class Row:
+    """One benchmark figure and the baseline measured beside it.
+
+    ``value`` and ``baseline_value`` are in ``unit``; ``ratio`` is how many times better the
+    measured code is than the baseline (> 1 is better); ``target`` is the requirement in words and
+    ``passed`` whether it is met (None if there is no target).
+    """
+
+    name: str
+    value: float
+    unit: str
+    baseline: str = ""
+    baseline_value: float | None = None
+    ratio: float | None = None
+    target: str = ""
+    passed: bool | None = None
+
+    def line(self) -> str:
+        base = ""
+        if self.baseline:
+            base = f" | {self.baseline}: {self.baseline_value:.4g} {self.unit}, ratio {self.ratio:.1f}x"
+        verdict = "" if self.passed is None else (" [ok]" if self.passed else " [BELOW TARGET]")
+        target = f" | target {self.target}" if self.target else ""
+        return f"   {self.name}: {self.value:.4g} {self.unit}{base}{target}{verdict}"
+
+    def as_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def median_time(fn: Callable[[], object], repeat: int = 7, number: int = 1) -> float:
+    """Median wall time of ``number`` calls of ``fn`` over ``repeat`` rounds, per call (s)."""
+    fn()  # warm up
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return statistics.median(times)
+
+
+def per_call_times(fn: Callable[[int], object], count: int) -> list[float]:
+    """Wall time of each of ``count`` calls ``fn(k)`` (s), for medians over a sequence."""
+    out = []
+    for k in range(count):
+        t0 = time.perf_counter()
+        fn(k)
+        out.append(time.perf_counter() - t0)
+    return out
