@@ -1,0 +1,477 @@
+"""Desired platform trajectories: jerk-limited s-curves along lines and circular arcs.
+
+A trajectory is a sequence of *motions*. Each motion takes the platform from rest to rest along one
+path segment — a straight line, or a circular arc through a via point — while the orientation angles
+move linearly with the same path parameter, in a given duration. The time scaling of every motion is
+a jerk-limited 7-phase s-curve computed by `ruckig <https://ruckig.com>`_ on the normalised path
+parameter σ ∈ [0, 1], so position, velocity and acceleration are continuous everywhere and the
+jerk is bounded (the study's "s-curves, which ensure continuous velocity and acceleration").
+
+Poses follow REFERENCE §2: ``[x, y, z, roll, pitch, yaw]`` (m, rad) in the base frame Fb.
+:meth:`Trajectory.sample` is vectorised over time and returns a :class:`TrajectorySample`.
+
+Presets (:func:`load_trajectory`): ``caroca-test`` (the study's 60 s pick-and-place path),
+``caroca-rotation`` (the rotation test of the study's Fig. 10). Other trajectories can be written as
+YAML files (see :func:`load_trajectory`) or built in code with :class:`Motion` and :func:`hold`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+from annotated_types import Len
+from numpy.typing import ArrayLike
+from pydantic import Field
+
+from cablerobot.errors import CableRobotError, Problem, RobotFileError
+from cablerobot.schema_types import Finite, PositiveFinite, StrictModel, Vec3
+from cablerobot.spatial import FloatArray, as_float_array
+
+
+class TrajectoryError(CableRobotError, ValueError):
+    """A trajectory cannot be built from the given waypoints."""
+
+
+@dataclass(frozen=True)
+class TrajectorySample:
+    """Desired motion sampled at given times.
+
+    Attributes
+    ----------
+    time : ndarray, shape (...)
+        Sample times (s).
+    pose : ndarray, shape (..., 6)
+        ``[x, y, z, roll, pitch, yaw]`` (m, rad).
+    pose_rate : ndarray, shape (..., 6)
+        Time derivative of the six pose coordinates (m/s, rad/s).
+    pose_accel : ndarray, shape (..., 6)
+        Second time derivative of the pose coordinates (m/s², rad/s²).
+    twist : ndarray, shape (..., 6)
+        ``[ṗ ; ω]``: velocity of P and angular velocity, both in Fb (m/s, rad/s).
+    twist_rate : ndarray, shape (..., 6)
+        ``[p̈ ; ω̇]`` in Fb (m/s², rad/s²).
+    """
+
+    time: FloatArray
+    pose: FloatArray
+    pose_rate: FloatArray
+    pose_accel: FloatArray
+    twist: FloatArray
+    twist_rate: FloatArray
+
+
+@dataclass(frozen=True)
+class SCurve:
+    """Rest-to-rest jerk-limited profile of σ from 0 to 1 over ``[0, 1]`` in normalised time.
+
+    The seven phases (constant jerk each) are computed once by ruckig with velocity, acceleration
+    and jerk limits ``(2, 8, 48)`` in normalised units and a minimum duration of 1, which gives a
+    symmetric profile with peak velocity 1.57 and peak acceleration 8 (times ``1/T`` and ``1/T²``
+    for a motion of duration T).
+    """
+
+    starts: FloatArray  # (7,) phase start times
+    jerk: FloatArray  # (7,)
+    acc: FloatArray  # (7,) at phase start
+    vel: FloatArray  # (7,)
+    pos: FloatArray  # (7,)
+
+    @staticmethod
+    def normalised() -> SCurve:
+        """The profile used for every motion (computed once per process)."""
+        return _normalised_scurve()
+
+    def evaluate(self, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """σ, dσ/du, d²σ/du² at normalised times ``u`` (clipped to [0, 1])."""
+        u = np.clip(u, 0.0, 1.0)
+        k = np.clip(np.searchsorted(self.starts, u, side="right") - 1, 0, len(self.starts) - 1)
+        dt = u - self.starts[k]
+        j, a, v, p = self.jerk[k], self.acc[k], self.vel[k], self.pos[k]
+        sigma = p + dt * (v + dt * (a / 2.0 + dt * j / 6.0))
+        dsigma = v + dt * (a + dt * j / 2.0)
+        ddsigma = a + dt * j
+        at_end = u >= 1.0
+        sigma = np.where(at_end, 1.0, sigma)
+        dsigma = np.where(at_end, 0.0, dsigma)
+        ddsigma = np.where(at_end, 0.0, ddsigma)
+        return sigma, dsigma, ddsigma
+
+
+_SCURVE_CACHE: list[SCurve] = []
+
+
+def _normalised_scurve() -> SCurve:
+    if _SCURVE_CACHE:
+        return _SCURVE_CACHE[0]
+    from ruckig import InputParameter, Result, Ruckig
+    from ruckig import Trajectory as RuckigTrajectory
+
+    otg = Ruckig(1)
+    inp = InputParameter(1)
+    inp.current_position = [0.0]
+    inp.target_position = [1.0]
+    inp.max_velocity = [2.0]
+    inp.max_acceleration = [8.0]
+    inp.max_jerk = [48.0]
+    inp.minimum_duration = 1.0
+    out = RuckigTrajectory(1)
+    if otg.calculate(inp, out) != Result.Working:  # pragma: no cover - ruckig contract
+        raise TrajectoryError("ruckig could not compute the normalised s-curve")
+    prof = out.profiles[0][0]
+    durations = np.asarray(prof.t, dtype=float)
+    curve = SCurve(
+        starts=np.concatenate([[0.0], np.cumsum(durations)[:-1]]),
+        jerk=np.asarray(prof.j, dtype=float),
+        acc=np.asarray(prof.a[:-1], dtype=float),
+        vel=np.asarray(prof.v[:-1], dtype=float),
+        pos=np.asarray(prof.p[:-1], dtype=float),
+    )
+    _SCURVE_CACHE.append(curve)
+    return curve
+
+
+@dataclass(frozen=True)
+class Motion:
+    """One rest-to-rest motion: a path segment and an orientation change in a given time.
+
+    Parameters
+    ----------
+    start, end : array_like, shape (6,)
+        Start and end poses (m, rad). Orientation angles move linearly in σ from start to end.
+    duration : float
+        Duration (s), > 0.
+    via : array_like, shape (3,), optional
+        A point the path passes through: the segment is then the circular arc through
+        ``start[:3]``, ``via`` and ``end[:3]``; without it, the straight line.
+    """
+
+    start: FloatArray
+    end: FloatArray
+    duration: float
+    via: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "start", as_float_array(self.start, "start", (6,)).reshape(6))
+        object.__setattr__(self, "end", as_float_array(self.end, "end", (6,)).reshape(6))
+        if not (math.isfinite(self.duration) and self.duration > 0.0):
+            raise TrajectoryError(f"motion duration must be > 0 s, got {self.duration}")
+        if self.via is not None:
+            object.__setattr__(self, "via", as_float_array(self.via, "via", (3,)).reshape(3))
+
+    @cached_property
+    def _arc(self) -> tuple[FloatArray, float, FloatArray, FloatArray, float] | None:
+        """Centre, radius, in-plane axes e1 and e2, and swept angle of the arc (None: a line)."""
+        if self.via is None:
+            return None
+        p0, p1, p2 = self.start[:3], self.via, self.end[:3]
+        a, b = p1 - p0, p2 - p0
+        normal = np.cross(a, b)
+        nn = float(normal @ normal)
+        if nn < 1e-18 * max(float(a @ a) * float(b @ b), 1e-300):
+            raise TrajectoryError(
+                f"arc through {p0.tolist()}, {p1.tolist()}, {p2.tolist()}: the points are "
+                "collinear (or coincide); use a line"
+            )
+        # Circumcentre of the triangle p0, p1, p2.
+        centre = p0 + (np.cross(normal, a) * float(b @ b) + np.cross(b, normal) * float(a @ a)) / (
+            2.0 * nn
+        )
+        radius = float(np.linalg.norm(p0 - centre))
+        e1 = (p0 - centre) / radius
+        e2 = np.cross(normal / math.sqrt(nn), e1)
+        end_vec = p2 - centre
+        angle = math.atan2(float(end_vec @ e2), float(end_vec @ e1)) % (2.0 * math.pi)
+        return centre, radius, e1, e2, angle
+
+    @property
+    def path_length(self) -> float:
+        """Length of the position path (m); 0 for a pure rotation."""
+        arc = self._arc
+        if arc is None:
+            return float(np.linalg.norm(self.end[:3] - self.start[:3]))
+        return arc[1] * arc[4]
+
+    def path(self, sigma: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Position ``(..., 3)`` and its first and second derivatives with respect to σ."""
+        arc = self._arc
+        sigma = sigma[..., None]
+        if arc is None:
+            delta = self.end[:3] - self.start[:3]
+            pos = self.start[:3] + sigma * delta
+            return pos, np.broadcast_to(delta, pos.shape), np.zeros_like(pos)
+        centre, radius, e1, e2, angle = arc
+        phi = sigma * angle
+        c, s = np.cos(phi), np.sin(phi)
+        pos = centre + radius * (c * e1 + s * e2)
+        d1 = radius * angle * (-s * e1 + c * e2)
+        d2 = -radius * angle**2 * (c * e1 + s * e2)
+        return pos, d1, d2
+
+
+def hold(pose: ArrayLike, duration: float) -> Motion:
+    """A motion that keeps the platform still at ``pose`` (m, rad) for ``duration`` (s)."""
+    p = as_float_array(pose, "pose", (6,)).reshape(6)
+    return Motion(p, p, duration)
+
+
+def _omega_terms(
+    rpy: FloatArray, rate: FloatArray, accel: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """ω = E ṙ and ω̇ = Ė ṙ + E r̈ for ``bRp = Rz Ry Rx`` (all shapes (..., 3))."""
+    cp, sp = np.cos(rpy[..., 1]), np.sin(rpy[..., 1])
+    cy, sy = np.cos(rpy[..., 2]), np.sin(rpy[..., 2])
+    dr, dp, dy = rate[..., 0], rate[..., 1], rate[..., 2]
+    ar, ap, ay = accel[..., 0], accel[..., 1], accel[..., 2]
+    omega = np.stack([cy * cp * dr - sy * dp, sy * cp * dr + cy * dp, -sp * dr + dy], axis=-1)
+    de00 = -sy * cp * dy - cy * sp * dp
+    de10 = cy * cp * dy - sy * sp * dp
+    de20 = -cp * dp
+    omega_dot = np.stack(
+        [
+            de00 * dr - cy * dy * dp + cy * cp * ar - sy * ap,
+            de10 * dr - sy * dy * dp + sy * cp * ar + cy * ap,
+            de20 * dr - sp * ar + ay,
+        ],
+        axis=-1,
+    )
+    return omega, omega_dot
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A sequence of motions played one after the other.
+
+    Attributes
+    ----------
+    name : str
+        Label used in reports.
+    motions : tuple of Motion
+        Consecutive motions; each starts where the previous one ended.
+    waypoints : dict of str to ndarray, shape (3,)
+        Named points of the path (for figures), e.g. ``{"A": …, "B": …}``.
+    """
+
+    name: str
+    motions: tuple[Motion, ...]
+    waypoints: Mapping[str, FloatArray] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not self.motions:
+            raise TrajectoryError(f"trajectory {self.name!r} has no motions")
+        for k in range(1, len(self.motions)):
+            gap = np.max(np.abs(self.motions[k].start - self.motions[k - 1].end))
+            if gap > 1e-9:
+                raise TrajectoryError(
+                    f"trajectory {self.name!r}: motion {k} starts at "
+                    f"{self.motions[k].start.tolist()}, not where motion {k - 1} ends "
+                    f"({self.motions[k - 1].end.tolist()})"
+                )
+
+    @cached_property
+    def start_times(self) -> FloatArray:
+        """Start time of each motion (s), shape (n_motions,)."""
+        return np.concatenate([[0.0], np.cumsum([m.duration for m in self.motions])[:-1]])
+
+    @property
+    def duration(self) -> float:
+        """Total duration (s)."""
+        return float(sum(m.duration for m in self.motions))
+
+    @property
+    def initial_pose(self) -> FloatArray:
+        """Pose at t = 0, shape (6,)."""
+        return self.motions[0].start
+
+    def sample(self, t: ArrayLike) -> TrajectorySample:
+        """Desired pose, velocities and accelerations at times ``t`` (s), any shape.
+
+        Times outside ``[0, duration]`` give the platform at rest at the start or end pose.
+        """
+        time = np.asarray(t, dtype=np.float64)
+        flat = time.reshape(-1)
+        n = flat.size
+        pose = np.empty((n, 6))
+        rate = np.empty((n, 6))
+        accel = np.empty((n, 6))
+        index = np.clip(np.searchsorted(self.start_times, flat, side="right") - 1, 0, None)
+        curve = SCurve.normalised()
+        for k, motion in enumerate(self.motions):
+            sel = np.nonzero(index == k)[0]
+            if sel.size == 0:
+                continue
+            T = motion.duration
+            u = (flat[sel] - self.start_times[k]) / T
+            sigma, ds, dds = curve.evaluate(u)
+            ds, dds = ds / T, dds / T**2
+            pos, d1, d2 = motion.path(sigma)
+            delta = motion.end[3:] - motion.start[3:]
+            pose[sel, :3] = pos
+            pose[sel, 3:] = motion.start[3:] + sigma[:, None] * delta
+            rate[sel, :3] = d1 * ds[:, None]
+            rate[sel, 3:] = ds[:, None] * delta
+            accel[sel, :3] = d2 * (ds * ds)[:, None] + d1 * dds[:, None]
+            accel[sel, 3:] = dds[:, None] * delta
+        omega, omega_dot = _omega_terms(pose[:, 3:], rate[:, 3:], accel[:, 3:])
+        twist = np.concatenate([rate[:, :3], omega], axis=1)
+        twist_rate = np.concatenate([accel[:, :3], omega_dot], axis=1)
+        shape = (*time.shape, 6)
+        return TrajectorySample(
+            time=time,
+            pose=pose.reshape(shape),
+            pose_rate=rate.reshape(shape),
+            pose_accel=accel.reshape(shape),
+            twist=twist.reshape(shape),
+            twist_rate=twist_rate.reshape(shape),
+        )
+
+
+# --- presets ------------------------------------------------------------------------------------
+
+#: Start of the study's test trajectory (REFERENCE §3): A = (−0.3, −1.4, 0.8) m.
+CAROCA_A = np.array([-0.3, -1.4, 0.8])
+
+
+def caroca_test_trajectory() -> Trajectory:
+    """The study's pick-and-place test trajectory (Picard 2018, §3.1, Fig. 4–5), 60 s.
+
+    A→B: 200 mm up (0–5 s); B→C→D: one circular arc through B, C and D, C its apex, with
+    +300 mm x, +1400 mm y and +300 mm z from B to C and again +300 mm x, +1400 mm y, −300 mm z
+    from C to D (5–25 s); D→E: 200 mm down (25–30 s); then the same back, E→D (30–35 s),
+    D→C→B (35–55 s), B→A (55–60 s). The vertical motions fall at 0–5 s, 25–35 s and 55–60 s as
+    the study states; each motion is a rest-to-rest s-curve. Orientation stays zero.
+    """
+    a = CAROCA_A
+    b = a + np.array([0.0, 0.0, 0.2])
+    c = b + np.array([0.3, 1.4, 0.3])
+    d = c + np.array([0.3, 1.4, -0.3])
+    e = d + np.array([0.0, 0.0, -0.2])
+    z = np.zeros(3)
+
+    def pose(p: FloatArray) -> FloatArray:
+        return np.concatenate([p, z])
+
+    motions = (
+        Motion(pose(a), pose(b), 5.0),
+        Motion(pose(b), pose(d), 20.0, via=c),
+        Motion(pose(d), pose(e), 5.0),
+        Motion(pose(e), pose(d), 5.0),
+        Motion(pose(d), pose(b), 20.0, via=c),
+        Motion(pose(b), pose(a), 5.0),
+    )
+    return Trajectory("caroca-test", motions, {"A": a, "B": b, "C": c, "D": d, "E": e})
+
+
+def caroca_rotation_trajectory() -> Trajectory:
+    """The rotation test of the study's Fig. 10 (31 s) at C = (0, 0, 1.3) m.
+
+    The platform turns 15° about x and back, then about y, then about z (each: 2.5 s there,
+    2 s still, 2.5 s back, 1 s still), and finally 10° about all three axes at once (2.5 s there,
+    1 s still, 2.5 s back). The study gives the angles and the 30 s span, not the timing within it.
+    """
+    centre = np.array([0.0, 0.0, 1.3, 0.0, 0.0, 0.0])
+    motions: list[Motion] = [hold(centre, 1.0)]
+    for axis in range(3):
+        tilted = centre.copy()
+        tilted[3 + axis] = math.radians(15.0)
+        motions += [
+            Motion(centre, tilted, 2.5),
+            hold(tilted, 2.0),
+            Motion(tilted, centre, 2.5),
+            hold(centre, 1.0),
+        ]
+    tilted = centre.copy()
+    tilted[3:] = math.radians(10.0)
+    motions += [Motion(centre, tilted, 2.5), hold(tilted, 1.0), Motion(tilted, centre, 2.5)]
+    return Trajectory("caroca-rotation", tuple(motions), {"C": centre[:3]})
+
+
+PRESETS = {
+    "caroca-test": caroca_test_trajectory,
+    "caroca-rotation": caroca_rotation_trajectory,
+}
+
+
+def available_trajectories() -> list[str]:
+    """Names of the trajectory presets."""
+    return sorted(PRESETS)
+
+
+# --- trajectory files ---------------------------------------------------------------------------
+
+
+class MotionSpec(StrictModel):
+    """One entry of ``motions`` in a trajectory file."""
+
+    to: Annotated[list[Finite], Len(6, 6)]
+    duration: PositiveFinite
+    via: Vec3 | None = None
+
+
+class TrajectorySpec(StrictModel):
+    """A trajectory file::
+
+    kind: trajectory
+    name: my-path
+    start: [0, 0, 1.0, 0, 0, 0]          # m, rad
+    motions:
+      - {to: [0, 0, 1.2, 0, 0, 0], duration: 4}                  # line
+      - {to: [0.5, 0, 1.2, 0, 0, 0.2], via: [0.25, 0, 1.3], duration: 6}  # arc through via
+      - {to: [0.5, 0, 1.2, 0, 0, 0.2], duration: 2}              # stay still
+    """
+
+    kind: str = "trajectory"
+    name: Annotated[str, Field(min_length=1)]
+    start: Annotated[list[Finite], Len(6, 6)]
+    motions: Annotated[list[MotionSpec], Len(1)]
+
+
+def build_trajectory(data: Mapping[str, Any], origin: str) -> Trajectory:
+    """Validate a parsed trajectory file and build the :class:`Trajectory`."""
+    from cablerobot.robotfile import validate_model
+
+    spec = validate_model(TrajectorySpec, data, origin)
+    if spec.kind != "trajectory":
+        raise RobotFileError(origin, [Problem("kind", f"got {spec.kind!r}; expected 'trajectory'")])
+    motions: list[Motion] = []
+    current = np.array(spec.start, dtype=float)
+    for i, m in enumerate(spec.motions):
+        try:
+            via = None if m.via is None else np.array(m.via, dtype=float)
+            motions.append(Motion(current, np.array(m.to, float), m.duration, via=via))
+        except TrajectoryError as exc:
+            raise RobotFileError(origin, [Problem(f"motions[{i}]", str(exc))]) from exc
+        current = np.array(m.to, dtype=float)
+    return Trajectory(spec.name, tuple(motions))
+
+
+def load_trajectory(source: str | Path) -> Trajectory:
+    """A trajectory preset by name (:func:`available_trajectories`) or a YAML trajectory file.
+
+    Raises
+    ------
+    RobotFileError
+        For an unknown name or an invalid file (key path, value and expectation for each problem).
+    """
+    name = str(source)
+    if name in PRESETS:
+        return PRESETS[name]()
+    path = Path(source)
+    if not path.is_file():
+        known = ", ".join(available_trajectories())
+        raise RobotFileError(
+            name, [Problem("", f"no such file, and not a trajectory preset (presets: {known})")]
+        )
+    from cablerobot.robotfile import parse_yaml
+
+    return build_trajectory(parse_yaml(path.read_text(encoding="utf-8"), str(path)), str(path))
+
+
+def waypoints_of(trajectory: Trajectory) -> Sequence[tuple[str, FloatArray]]:
+    """Named waypoints of a trajectory as ``(name, point (3,))`` pairs, in path order."""
+    return list(trajectory.waypoints.items())

@@ -1,0 +1,126 @@
+"""Trajectories: s-curve time scaling along lines and arcs (Picard 2018 §3.1)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablerobot.errors import RobotFileError
+from cablerobot.spatial import rpy_to_matrix, skew
+from cablerobot.trajectory import (
+    CAROCA_A,
+    Motion,
+    SCurve,
+    Trajectory,
+    TrajectoryError,
+    hold,
+    load_trajectory,
+)
+
+DT = 1e-4
+
+
+@pytest.fixture(scope="module")
+def test_traj() -> Trajectory:
+    return load_trajectory("caroca-test")
+
+
+def test_scurve_profile_is_rest_to_rest():
+    curve = SCurve.normalised()
+    u = np.linspace(0.0, 1.0, 10001)
+    s, ds, dds = curve.evaluate(u)
+    assert s[0] == 0.0 and s[-1] == pytest.approx(1.0, abs=1e-12)
+    assert ds[0] == 0.0 and abs(ds[-1]) < 1e-9 and abs(dds[0]) < 1e-12 and abs(dds[-1]) < 1e-9
+    assert np.all(np.diff(s) >= -1e-15)  # monotone: no backing up
+    # jerk bounded by the normalised limit 48
+    jerk = np.diff(dds) / np.diff(u)
+    assert np.max(np.abs(jerk)) <= 48.0 + 1e-6
+
+
+def test_caroca_test_waypoints_and_timing(test_traj):
+    """A→B 200 mm up (0–5 s), B→C→D arc (5–25 s, C at 15 s), D→E 200 mm down (25–30 s), back by
+    30 s more (Picard 2018, §3.1; REFERENCE §3)."""
+    assert test_traj.duration == 60.0
+    w = test_traj.waypoints
+    np.testing.assert_allclose(w["A"], CAROCA_A)
+    np.testing.assert_allclose(w["C"], [0.0, 0.0, 1.3], atol=1e-12)
+    np.testing.assert_allclose(w["E"], [0.3, 1.4, 0.8], atol=1e-12)
+    s = test_traj.sample([0.0, 5.0, 15.0, 25.0, 30.0, 35.0, 45.0, 55.0, 60.0])
+    expected = [w[k] for k in "ABCDEDCBA"]
+    np.testing.assert_allclose(s.pose[:, :3], expected, atol=1e-9)
+    np.testing.assert_allclose(s.pose[:, 3:], 0.0)
+    # Vertical-only motion in 0–5 s, 25–35 s and 55–60 s.
+    t = np.concatenate([np.linspace(0, 5, 50), np.linspace(25, 35, 50), np.linspace(55, 60, 50)])
+    v = test_traj.sample(t).pose_rate
+    np.testing.assert_allclose(v[:, :2], 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["caroca-test", "caroca-rotation"])
+def test_derivatives_match_numerical_differentiation(name):
+    traj = load_trajectory(name)
+    t = np.linspace(0.01, traj.duration - 0.01, 2000)
+    s, sp, sm = traj.sample(t), traj.sample(t + DT), traj.sample(t - DT)
+    np.testing.assert_allclose((sp.pose - sm.pose) / (2 * DT), s.pose_rate, atol=1e-6)
+    np.testing.assert_allclose((sp.pose_rate - sm.pose_rate) / (2 * DT), s.pose_accel, atol=1e-4)
+    np.testing.assert_allclose((sp.twist - sm.twist) / (2 * DT), s.twist_rate, atol=1e-4)
+    # ω in Fb from the rotation matrices: Ṙ Rᵀ = ω̂.
+    rdot = (rpy_to_matrix(sp.pose[:, 3:]) - rpy_to_matrix(sm.pose[:, 3:])) / (2 * DT)
+    omega_hat = rdot @ np.swapaxes(rpy_to_matrix(s.pose[:, 3:]), -1, -2)
+    np.testing.assert_allclose(omega_hat, skew(s.twist[:, 3:]), atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["caroca-test", "caroca-rotation"])
+def test_velocity_and_acceleration_are_continuous(name):
+    traj = load_trajectory(name)
+    s = traj.sample(np.linspace(0.0, traj.duration, 600001))
+    # With a 0.1 ms grid, a continuous acceleration changes by at most j_max·dt between samples.
+    assert np.max(np.abs(np.diff(s.pose_rate, axis=0))) < 1e-4
+    assert np.max(np.abs(np.diff(s.pose_accel, axis=0))) < 1e-3
+
+
+def test_rotation_test_angles():
+    """15° about x, y, z in turn, then 10° about all three (Picard 2018, Fig. 10)."""
+    traj = load_trajectory("caroca-rotation")
+    s = traj.sample(np.linspace(0, traj.duration, 31001))
+    peaks = np.degrees(np.max(s.pose[:, 3:], axis=0))
+    np.testing.assert_allclose(peaks, 15.0, atol=1e-9)
+    np.testing.assert_allclose(s.pose[:, :3], np.broadcast_to([0.0, 0.0, 1.3], (len(s.time), 3)))
+    both = np.all(s.pose[:, 3:] > np.radians(9.999), axis=1)
+    assert both.any()
+
+
+def test_arc_through_three_points_passes_via():
+    m = Motion([0, 0, 0, 0, 0, 0], [2, 0, 0, 0, 0, 0], 4.0, via=[1, 0, 1])
+    pos, _, _ = m.path(np.linspace(0, 1, 1001))
+    radius = np.linalg.norm(pos - [1.0, 0.0, 0.0], axis=1)
+    np.testing.assert_allclose(radius, 1.0, atol=1e-12)
+    assert np.min(np.linalg.norm(pos - [1.0, 0.0, 1.0], axis=1)) < 2e-3
+    assert m.path_length == pytest.approx(np.pi)
+
+
+def test_bad_trajectories():
+    with pytest.raises(TrajectoryError, match="collinear"):
+        _ = Motion([0, 0, 0, 0, 0, 0], [2, 0, 0, 0, 0, 0], 1.0, via=[1, 0, 0]).path_length
+    with pytest.raises(TrajectoryError, match="duration"):
+        Motion(np.zeros(6), np.ones(6), 0.0)
+    with pytest.raises(TrajectoryError, match="not where motion 0 ends"):
+        Trajectory("gap", (hold(np.zeros(6), 1.0), hold(np.ones(6), 1.0)))
+    with pytest.raises(RobotFileError, match="not a trajectory preset"):
+        load_trajectory("no-such-trajectory")
+
+
+def test_trajectory_file(tmp_path):
+    path = tmp_path / "t.yaml"
+    path.write_text(
+        "kind: trajectory\nname: t\nstart: [0, 0, 1, 0, 0, 0]\nmotions:\n"
+        "  - {to: [0, 0, 1.2, 0, 0, 0], duration: 4}\n"
+        "  - {to: [0.5, 0, 1.2, 0, 0, 0.2], via: [0.25, 0, 1.3], duration: 6}\n"
+    )
+    traj = load_trajectory(path)
+    assert traj.duration == 10.0
+    np.testing.assert_allclose(traj.sample(10.0).pose, [0.5, 0, 1.2, 0, 0, 0.2], atol=1e-12)
+    path.write_text("kind: trajectory\nname: t\nstart: [0, 0, 1]\nmotions: []\n")
+    with pytest.raises(RobotFileError) as err:
+        load_trajectory(path)
+    assert "start: List should have at least 6 items" in str(err.value)
+    assert "motions: List should have at least 1 item" in str(err.value)
