@@ -168,9 +168,12 @@ class ForwardGeometrySolver:
             cost_new = float(r_new @ r_new)
             small = float(np.max(np.abs(step))) < self.step_tolerance
             if cost_new <= cost:
+                # A relative decrease this small means a stationary point of a large residual
+                # (inconsistent lengths), where Gauss-Newton converges only linearly.
+                stationary = cost - cost_new <= 1e-9 * cost and cost > 1e-18
                 x, r, jac, cost = x_new, r_new, jac_new, cost_new
                 damping = max(damping / 10.0, 1e-12)
-                if small or cost < 1e-24:
+                if small or stationary or cost < 1e-24:
                     converged = True
                     break
             else:
