@@ -50,6 +50,18 @@ def median_time(fn: Callable[[], object], repeat: int = 7, number: int = 1) -> f
     return statistics.median(times)
 
 
+def best_time(fn: Callable[[], object], repeat: int = 5) -> float:
+    """Best wall time of ``fn`` over ``repeat`` rounds (s): the least-disturbed run, as timeit
+    recommends for throughput on a shared machine."""
+    fn()  # warm up
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
 def per_call_times(fn: Callable[[int], object], count: int) -> list[float]:
     """Wall time of each of ``count`` calls ``fn(k)`` (s), for medians over a sequence."""
     out = []

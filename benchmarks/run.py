@@ -18,6 +18,10 @@ import sys
 import time
 from pathlib import Path
 
+# Figures are quoted "on one core": keep BLAS single-threaded in every benchmark.
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.linalg.lapack import dposv as _lapack_posv
 
 from cablerobot.errors import ConvergenceError, InconsistentLengthsError, ShapeError
 from cablerobot.parallel.geometry import _check_points
@@ -43,30 +44,70 @@ class ForwardGeometryResult:
     converged: bool
 
 
-def _residual_jacobian(
-    a: FloatArray, b: FloatArray, x: FloatArray, lengths: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Residual ``l̂(x) − l`` (m,) and its Jacobian with respect to the pose ``x`` (m, 6)."""
-    cr, sr = math.cos(x[3]), math.sin(x[3])
-    cp, sp = math.cos(x[4]), math.sin(x[4])
-    cy, sy = math.cos(x[5]), math.sin(x[5])
-    rot = np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-    # Euler-rate matrix E (columns Rz Ry e_x, Rz e_y, e_z): ω = E d(rpy)/dt.
-    rate = np.array([[cy * cp, -sy, 0.0], [sy * cp, cy, 0.0], [-sp, 0.0, 1.0]])
-    q = b @ rot.T
-    vec = a - x[:3] - q
-    length = np.sqrt(np.einsum("ij,ij->i", vec, vec))
-    u = vec / length[:, None]
-    jac = np.empty((a.shape[0], 6))
-    jac[:, :3] = -u
-    jac[:, 3:] = -np.cross(q, u) @ rate
-    return length - lengths, jac
+#: Column permutations giving ``v[:, P1] = (v1, v2, v0)`` and ``v[:, P2] = (v2, v0, v1)``, so that
+#: ``q × u = q[:, P1] u[:, P2] − q[:, P2] u[:, P1]``.
+_P1 = [1, 2, 0]
+_P2 = [2, 0, 1]
+
+
+def _posv(matrix: FloatArray, rhs: FloatArray) -> tuple[FloatArray, int]:
+    """Solve a small symmetric positive definite system with LAPACK's dposv (no checks)."""
+    _, solution, info = _lapack_posv(matrix, rhs)
+    return solution, int(info)
+
+
+class _Kernel:
+    """Residual and Jacobian of the forward model for one pose, tuned for small m.
+
+    The three column orderings of the cable vectors needed by the cross products are produced by a
+    single ``(m, 3) @ (3, 9)`` product instead of ``np.cross``, which costs several times more for
+    arrays this small. :meth:`residual` returns what :meth:`jacobian` needs, so that the Jacobian
+    is only formed when the iteration goes on.
+    """
+
+    def __init__(self, a: FloatArray, b: FloatArray) -> None:
+        self.b = b
+        self.a9 = np.hstack([a, a[:, _P1], a[:, _P2]])
+
+    def residual(
+        self, x: FloatArray, lengths: FloatArray
+    ) -> tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray, tuple[float, ...]]]:
+        """Residual ``l̂(x) − l`` (m,), and the intermediate values :meth:`jacobian` uses."""
+        px, py, pz, roll, pitch, yaw = x.tolist()
+        cr, sr = math.cos(roll), math.sin(roll)
+        cp, sp = math.cos(pitch), math.sin(pitch)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        # Rows of bRp, used as columns of bRp^T in the orders (0 1 2), (1 2 0), (2 0 1).
+        r00, r01, r02 = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+        r10, r11, r12 = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+        r20, r21, r22 = -sp, cp * sr, cp * cr
+        rot9 = np.array(
+            [
+                [r00, r10, r20, r10, r20, r00, r20, r00, r10],
+                [r01, r11, r21, r11, r21, r01, r21, r01, r11],
+                [r02, r12, r22, r12, r22, r02, r22, r02, r12],
+            ]
+        )
+        q9 = self.b @ rot9
+        v9 = self.a9 - np.array([px, py, pz, py, pz, px, pz, px, py]) - q9
+        v = v9[:, :3]
+        length = np.sqrt(np.einsum("ij,ij->i", v, v))
+        return length - lengths, (q9, v9, length, (cp, sp, cy, sy))
+
+    @staticmethod
+    def jacobian(
+        cache: tuple[FloatArray, FloatArray, FloatArray, tuple[float, ...]],
+    ) -> FloatArray:
+        """Jacobian ``∂l̂/∂x`` (m, 6) from the values :meth:`residual` returned."""
+        q9, v9, length, (cp, sp, cy, sy) = cache
+        u9 = v9 / length[:, None]
+        moment = q9[:, 3:6] * u9[:, 6:9] - q9[:, 6:9] * u9[:, 3:6]
+        # −E, with E the Euler-rate matrix (columns Rz Ry e_x, Rz e_y, e_z): ω = E d(rpy)/dt.
+        minus_rate = np.array([[-cy * cp, sy, 0.0], [-sy * cp, -cy, 0.0], [sp, 0.0, -1.0]])
+        jac = np.empty((q9.shape[0], 6))
+        np.negative(u9[:, :3], out=jac[:, :3])
+        np.matmul(moment, minus_rate, out=jac[:, 3:])
+        return jac
 
 
 class ForwardGeometrySolver:
@@ -110,6 +151,7 @@ class ForwardGeometrySolver:
                 f"the forward geometric model needs at least 6 cables, got {self.exit_points.shape[0]}"
             )
         self.warm_start = as_float_array(initial_guess, "initial_guess", (6,)).reshape(6).copy()
+        self._kernel = _Kernel(self.exit_points, self.anchor_points)
         self.step_tolerance = step_tolerance
         self.residual_tolerance = residual_tolerance
         self.max_iterations = max_iterations
@@ -151,8 +193,9 @@ class ForwardGeometrySolver:
                 iterations=0,
             )
         x = self.warm_start.copy() if guess is None else as_float_array(guess, "guess", (6,)).copy()
-        a, b = self.exit_points, self.anchor_points
-        r, jac = _residual_jacobian(a, b, x, target)
+        kernel = self._kernel
+        r, cache = kernel.residual(x, target)
+        jac = kernel.jacobian(cache)
         cost = float(r @ r)
         damping = 1e-6
         iterations = 0
@@ -161,21 +204,25 @@ class ForwardGeometrySolver:
             iterations += 1
             hess = jac.T @ jac
             grad = jac.T @ r
-            diag = np.diag(hess).copy()
-            step = np.linalg.solve(hess + damping * np.diag(np.maximum(diag, 1e-12)), -grad)
+            hess.flat[::7] *= 1.0 + damping
+            step, info = _posv(hess, grad)
+            if info != 0:  # not positive definite: a singular pose; fall back to least squares
+                step = np.asarray(np.linalg.lstsq(hess, grad, rcond=None)[0], dtype=np.float64)
+            step = -step
             x_new = x + step
-            r_new, jac_new = _residual_jacobian(a, b, x_new, target)
+            r_new, cache_new = kernel.residual(x_new, target)
             cost_new = float(r_new @ r_new)
             small = float(np.max(np.abs(step))) < self.step_tolerance
             if cost_new <= cost:
                 # A relative decrease this small means a stationary point of a large residual
                 # (inconsistent lengths), where Gauss-Newton converges only linearly.
                 stationary = cost - cost_new <= 1e-9 * cost and cost > 1e-18
-                x, r, jac, cost = x_new, r_new, jac_new, cost_new
+                x, r, cost = x_new, r_new, cost_new
                 damping = max(damping / 10.0, 1e-12)
                 if small or stationary or cost < 1e-24:
                     converged = True
                     break
+                jac = kernel.jacobian(cache_new)
             else:
                 damping *= 10.0
                 if small or damping > 1e12:

@@ -20,6 +20,7 @@ leading shape. Large batches are processed in cache-sized chunks.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -37,20 +38,32 @@ class CableGeometry:
 
     Attributes
     ----------
+    pose : ndarray, shape (..., 6)
+        The poses (m, rad).
+    anchor_points : ndarray, shape (m, 3)
+        ``b_i`` in Fp (m).
     lengths : ndarray, shape (..., m)
         Cable lengths ``‖A_i B_i‖`` (m).
-    unit_vectors : ndarray, shape (..., m, 3)
-        ``u_i`` in Fb, from ``B_i`` towards ``A_i``.
-    anchors : ndarray, shape (..., m, 3)
-        ``bRp b_i``: the vector from P to ``B_i`` expressed in Fb (m).
     wrench_matrix : ndarray, shape (..., 6, m)
         ``W``; column i is the unit wrench (force, moment about P, in Fb) of cable i.
     """
 
+    pose: FloatArray
+    anchor_points: FloatArray
     lengths: FloatArray
-    unit_vectors: FloatArray
-    anchors: FloatArray
     wrench_matrix: FloatArray
+
+    @property
+    def unit_vectors(self) -> FloatArray:
+        """``u_i`` in Fb, from ``B_i`` towards ``A_i``, shape ``(..., m, 3)`` (a view of W)."""
+        return np.swapaxes(self.wrench_matrix[..., :3, :], -1, -2)
+
+    @cached_property
+    def anchors(self) -> FloatArray:
+        """``bRp b_i``: the vector from P to ``B_i`` in Fb, shape ``(..., m, 3)`` (m)."""
+        rot = rpy_to_matrix(self.pose[..., 3:])
+        out: FloatArray = np.einsum("...jk,ik->...ij", rot, self.anchor_points)
+        return out
 
     @property
     def jacobian(self) -> FloatArray:
@@ -71,40 +84,67 @@ def _check_points(
     return a, b
 
 
+def _gemm_operator(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Matrix ``K`` (6m, 13) with ``[q ; v] = K @ [vec(bRp) ; p ; 1]``.
+
+    For a column ``[R00, R01, R02, R10, …, R22, px, py, pz, 1]`` the product gives, component-major,
+    the rotated anchors ``q = bRp b_i`` (first 3m rows: all x, then all y, then all z) and the
+    cable vectors ``v = a_i − p − q`` (last 3m rows), so a whole batch costs one matrix product.
+    """
+    m = a.shape[0]
+    k = np.zeros((6 * m, 13))
+    for row in range(3):
+        for col in range(3):
+            k[row * m : (row + 1) * m, 3 * row + col] = b[:, col]
+            k[(3 + row) * m : (4 + row) * m, 3 * row + col] = -b[:, col]
+        k[(3 + row) * m : (4 + row) * m, 9 + row] = -1.0
+        k[(3 + row) * m : (4 + row) * m, 12] = a[:, row]
+    return k
+
+
 def _kernel(
-    a: FloatArray,
-    b: FloatArray,
-    pose: FloatArray,
-    lengths: FloatArray,
-    units: FloatArray,
-    anchors: FloatArray,
-    wrench: FloatArray,
+    operator: FloatArray, pose: FloatArray, lengths: FloatArray, wrench: FloatArray
 ) -> None:
-    """Fill the outputs for a 2-D chunk of poses ``(n, 6)``; component-wise for speed."""
-    cr, sr = np.cos(pose[:, 3:4]), np.sin(pose[:, 3:4])
-    cp, sp = np.cos(pose[:, 4:5]), np.sin(pose[:, 4:5])
-    cy, sy = np.cos(pose[:, 5:6]), np.sin(pose[:, 5:6])
+    """Fill the outputs for a chunk of poses given transposed, ``pose`` of shape (6, n).
+
+    Every array is laid out with the pose index last — ``lengths (m, n)``, ``wrench (6, m, n)`` —
+    so that each elementwise operation runs over long contiguous rows; rotated anchors and cable
+    vectors come from one matrix product.
+    """
+    n = pose.shape[1]
+    m = lengths.shape[0]
+    cr, sr = np.cos(pose[3]), np.sin(pose[3])
+    cp, sp = np.cos(pose[4]), np.sin(pose[4])
+    cy, sy = np.cos(pose[5]), np.sin(pose[5])
+    cols = np.empty((13, n))
     spcr, spsr = sp * cr, sp * sr
-    r00, r01, r02 = cy * cp, cy * spsr - sy * cr, cy * spcr + sy * sr
-    r10, r11, r12 = sy * cp, sy * spsr + cy * cr, sy * spcr - cy * sr
-    r20, r21, r22 = -sp, cp * sr, cp * cr
-    bx, by, bz = b[:, 0], b[:, 1], b[:, 2]
-    qx = r00 * bx + r01 * by + r02 * bz
-    qy = r10 * bx + r11 * by + r12 * bz
-    qz = r20 * bx + r21 * by + r22 * bz
-    lx = a[:, 0] - pose[:, 0:1] - qx
-    ly = a[:, 1] - pose[:, 1:2] - qy
-    lz = a[:, 2] - pose[:, 2:3] - qz
-    length = np.sqrt(lx * lx + ly * ly + lz * lz)
-    inv = 1.0 / length
-    ux, uy, uz = lx * inv, ly * inv, lz * inv
-    lengths[...] = length
-    units[..., 0], units[..., 1], units[..., 2] = ux, uy, uz
-    anchors[..., 0], anchors[..., 1], anchors[..., 2] = qx, qy, qz
-    wrench[:, 0], wrench[:, 1], wrench[:, 2] = ux, uy, uz
-    wrench[:, 3] = qy * uz - qz * uy
-    wrench[:, 4] = qz * ux - qx * uz
-    wrench[:, 5] = qx * uy - qy * ux
+    cols[0] = cy * cp
+    cols[1] = cy * spsr - sy * cr
+    cols[2] = cy * spcr + sy * sr
+    cols[3] = sy * cp
+    cols[4] = sy * spsr + cy * cr
+    cols[5] = sy * spcr - cy * sr
+    cols[6] = -sp
+    cols[7] = cp * sr
+    cols[8] = cp * cr
+    cols[9:12] = pose[:3]
+    cols[12] = 1.0
+    qv = (operator @ cols).reshape(6, m, n)
+    v = qv[3:]
+    np.multiply(v[0], v[0], out=lengths)
+    lengths += v[1] * v[1]
+    lengths += v[2] * v[2]
+    np.sqrt(lengths, out=lengths)
+    units = wrench[:3]
+    np.divide(v, lengths, out=units)
+    qx, qy, qz = qv[:3]
+    ux, uy, uz = units
+    np.multiply(qy, uz, out=wrench[3])
+    wrench[3] -= qz * uy
+    np.multiply(qz, ux, out=wrench[4])
+    wrench[4] -= qx * uz
+    np.multiply(qx, uy, out=wrench[5])
+    wrench[5] -= qy * ux
 
 
 def inverse_geometry(
@@ -124,8 +164,10 @@ def inverse_geometry(
     Returns
     -------
     CableGeometry
-        Lengths ``(..., m)``, unit vectors ``(..., m, 3)``, rotated anchors ``(..., m, 3)`` and the
-        wrench matrix ``(..., 6, m)``.
+        Lengths ``(..., m)`` and the wrench matrix ``(..., 6, m)``, with the unit vectors
+        ``(..., m, 3)`` (a view of W) and rotated anchors ``(..., m, 3)`` (computed on first use).
+        For speed the arrays are computed with the batch index last and returned as transposed
+        views (not C-contiguous); use ``np.ascontiguousarray`` if a contiguous copy is needed.
 
     Raises
     ------
@@ -136,20 +178,19 @@ def inverse_geometry(
     x = as_float_array(pose, "pose", (6,))
     lead = x.shape[:-1]
     m = a.shape[0]
-    flat = x.reshape(-1, 6)
-    n = flat.shape[0]
-    lengths = np.empty((n, m))
-    units = np.empty((n, m, 3))
-    anchors = np.empty((n, m, 3))
-    wrench = np.empty((n, 6, m))
+    flat = np.ascontiguousarray(x.reshape(-1, 6).T)
+    n = flat.shape[1]
+    lengths = np.empty((m, n))
+    wrench = np.empty((6, m, n))
+    operator = _gemm_operator(a, b)
     for s in range(0, n, CHUNK):
         e = min(s + CHUNK, n)
-        _kernel(a, b, flat[s:e], lengths[s:e], units[s:e], anchors[s:e], wrench[s:e])
+        _kernel(operator, flat[:, s:e], lengths[:, s:e], wrench[..., s:e])
     return CableGeometry(
-        lengths=lengths.reshape(*lead, m),
-        unit_vectors=units.reshape(*lead, m, 3),
-        anchors=anchors.reshape(*lead, m, 3),
-        wrench_matrix=wrench.reshape(*lead, 6, m),
+        pose=x,
+        anchor_points=b,
+        lengths=lengths.T.reshape(*lead, m),
+        wrench_matrix=wrench.transpose(2, 0, 1).reshape(*lead, 6, m),
     )
 
 
