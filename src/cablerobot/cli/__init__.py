@@ -24,6 +24,7 @@ COMMAND_MODULES = [
     "cablerobot.cli.parallel",
     "cablerobot.cli.reproduce",
     "cablerobot.cli.demo",
+    "cablerobot.cli.statics",
 ]
 
 

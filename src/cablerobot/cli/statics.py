@@ -1,0 +1,322 @@
+"""Commands on parallel robots' statics: ``statics`` (tension distribution) and ``workspace``."""
+
+from __future__ import annotations
+
+import itertools
+import sys
+
+import click
+import numpy as np
+
+from cablerobot.cli.common import (
+    degrees_option,
+    echo_json,
+    json_option,
+    parallel_robot,
+    pose_from_cli,
+    pose_option,
+    to_jsonable,
+)
+from cablerobot.errors import CableRobotError
+from cablerobot.outputs import atomic_write_json, staged_directory
+from cablerobot.parallel.statics import robot_tensions
+from cablerobot.parallel.workspace import (
+    PoseGrid,
+    WorkspaceResult,
+    WrenchSet,
+    evaluate_workspace,
+    plot_workspace,
+)
+
+#: Waypoints A–E of the study's test trajectory (Picard 2018, REFERENCE §3), positions of P in Fb
+#: (m): A→B 200 mm up, B→C +300 mm z, +300 mm x, +1400 mm y, C→D −300 mm z, +300 mm x, +1400 mm y,
+#: D→E 200 mm down. Drawn as a polyline over the CAROCA workspace when no ``--waypoint`` is given.
+CAROCA_TEST_WAYPOINTS = np.array(
+    [
+        [-0.3, -1.4, 0.8],
+        [-0.3, -1.4, 1.0],
+        [0.0, 0.0, 1.3],
+        [0.3, 1.4, 1.0],
+        [0.3, 1.4, 0.8],
+    ]
+)
+
+
+@click.command()
+@click.argument("robot")
+@pose_option
+@click.option(
+    "--mass",
+    type=click.FloatRange(min=0.0),
+    required=True,
+    help="Total mass carried by the cables, platform and payload (kg).",
+)
+@click.option(
+    "--com",
+    nargs=3,
+    type=float,
+    default=None,
+    metavar="X Y Z",
+    help="Centre of mass in the platform frame, relative to P (m); default the robot file's.",
+)
+@click.option(
+    "--method",
+    type=click.Choice(["qp", "closed-form", "polygon"]),
+    default="qp",
+    show_default=True,
+    help="qp: minimum 2-norm (complete); closed-form: Pott's improved closed form (fast, may "
+    "miss solutions); polygon: centroid of the feasible polygon (8 cables only, complete).",
+)
+@degrees_option
+@json_option
+def statics(
+    robot: str,
+    pose: tuple[float, ...],
+    mass: float,
+    com: tuple[float, float, float] | None,
+    method: str,
+    degrees: bool,
+    as_json: bool,
+) -> None:
+    """Cable tensions holding the platform still at a pose under gravity (W t + w_g = 0)."""
+    r = parallel_robot(robot)
+    x = pose_from_cli(pose, degrees)
+    result = robot_tensions(
+        r,
+        x,
+        mass=mass,
+        center_of_mass=None if com is None else np.array(com),
+        method=method,  # type: ignore[arg-type]
+    )
+    feasible = bool(result.feasible)
+    tensions = result.tensions.tolist() if feasible else None
+    if as_json:
+        echo_json({"tensions": tensions, "feasible": feasible, "method": method})
+        return
+    click.echo(f"{r.name}: pose {np.array2string(x, precision=6)} (m, rad), mass {mass:g} kg")
+    if not feasible:
+        click.echo(f"infeasible: no tensions within the bounds found ({method})")
+        return
+    click.echo(f"{'cable':>6} {'tension (N)':>12} {'bounds (N)':>20}")
+    for c, t in zip(r.cables, result.tensions, strict=True):
+        click.echo(f"{c.name:>6} {t:12.3f} {f'[{c.tension_min:g}, {c.tension_max:g}]':>20}")
+    click.echo(f"method {method}, equilibrium residual {float(result.residual):.2e} N")
+
+
+@click.command()
+@click.argument("robot")
+@click.option(
+    "--kind",
+    type=click.Choice(["wrench-feasible", "static", "wrench-closure"]),
+    default="wrench-feasible",
+    show_default=True,
+    help="wrench-feasible: within the tension bounds for every wrench of the set; static: the "
+    "weight alone with t ≥ 0, no upper bound; wrench-closure: any wrench, positive tensions.",
+)
+@click.option(
+    "--mass",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Total mass carried by the cables (kg); the lower end with --mass-max. Required unless "
+    "--kind wrench-closure.",
+)
+@click.option("--mass-max", type=click.FloatRange(min=0.0), default=None, help="Upper mass (kg).")
+@click.option(
+    "--com",
+    nargs=3,
+    type=float,
+    default=None,
+    metavar="X Y Z",
+    help="Centre of mass in Fp relative to P (m); default the robot file's.",
+)
+@click.option(
+    "--com-range",
+    nargs=3,
+    type=float,
+    default=None,
+    metavar="DX DY DZ",
+    help="Half widths of the centre-of-mass box around --com (m).",
+)
+@click.option(
+    "--extra-wrench",
+    nargs=6,
+    type=float,
+    multiple=True,
+    metavar="FX FY FZ MX MY MZ",
+    help="A vertex of extra external wrenches on the platform (N, N·m about P, base frame); "
+    "repeat for a polytope of them.",
+)
+@click.option(
+    "--grid",
+    "grid_shape",
+    nargs=3,
+    type=click.IntRange(min=1),
+    default=(50, 50, 25),
+    show_default=True,
+    metavar="NX NY NZ",
+    help="Points per axis.",
+)
+@click.option(
+    "--lower",
+    nargs=3,
+    type=float,
+    default=None,
+    metavar="X Y Z",
+    help="Lower corner of the grid (m); default the exit points' box, from z = 0 up.",
+)
+@click.option(
+    "--upper", nargs=3, type=float, default=None, metavar="X Y Z", help="Upper corner (m)."
+)
+@click.option(
+    "--orientation",
+    nargs=3,
+    type=float,
+    multiple=True,
+    metavar="ROLL PITCH YAW",
+    help="An orientation of the set (rad, or deg with --degrees); repeat; default 0 0 0.",
+)
+@degrees_option
+@click.option(
+    "--clearance",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Check cable–cable interference: smallest distance between cables (m).",
+)
+@click.option(
+    "--platform-box",
+    nargs=3,
+    type=click.FloatRange(min=0.0),
+    default=None,
+    metavar="LX LY LZ",
+    help="Check cable–platform interference with a box of these sizes (m) centred on P.",
+)
+@click.option(
+    "--characteristic-length",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=1.0,
+    show_default=True,
+    help="Length (m) dividing moments in the capacity margin.",
+)
+@click.option(
+    "--waypoint",
+    nargs=3,
+    type=float,
+    multiple=True,
+    metavar="X Y Z",
+    help="A point of the path drawn over the figure (m); repeat; default for caroca the "
+    "study's test path A–E.",
+)
+@click.option("--out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+@json_option
+def workspace(
+    robot: str,
+    kind: str,
+    mass: float | None,
+    mass_max: float | None,
+    com: tuple[float, float, float] | None,
+    com_range: tuple[float, float, float] | None,
+    extra_wrench: tuple[tuple[float, ...], ...],
+    grid_shape: tuple[int, int, int],
+    lower: tuple[float, float, float] | None,
+    upper: tuple[float, float, float] | None,
+    orientation: tuple[tuple[float, float, float], ...],
+    degrees: bool,
+    clearance: float | None,
+    platform_box: tuple[float, float, float] | None,
+    characteristic_length: float,
+    waypoint: tuple[tuple[float, float, float], ...],
+    out: str,
+    as_json: bool,
+) -> None:
+    """Workspace on a grid of poses: figure (workspace.png), data (workspace.npz), volume."""
+    r = parallel_robot(robot)
+    wrench_set = None
+    if kind != "wrench-closure":
+        if mass is None:
+            raise click.BadParameter(f"required for --kind {kind}", param_hint="--mass")
+        wrench_set = WrenchSet.payload(
+            mass=mass,
+            mass_max=mass_max,
+            center_of_mass=r.platform.center_of_mass if com is None else np.array(com),
+            com_range=com_range,
+            extra_wrenches=np.array(extra_wrench) if extra_wrench else None,
+        )
+    ex = r.exit_points
+    lo = (
+        np.array(lower)
+        if lower is not None
+        else np.append(ex.min(axis=0)[:2], min(0.0, ex[:, 2].min()))
+    )
+    hi = np.array(upper) if upper is not None else ex.max(axis=0)
+    rpy = np.array(orientation) if orientation else np.zeros((1, 3))
+    if degrees:
+        rpy = np.radians(rpy)
+    grid = PoseGrid.box(lower=lo, upper=hi, shape=grid_shape, orientations=rpy)
+    if waypoint:
+        path = np.array(waypoint)
+    elif r.source == "preset:caroca":
+        path = CAROCA_TEST_WAYPOINTS
+    else:
+        path = None
+    total = int(np.prod(grid_shape)) * len(rpy)
+    with click.progressbar(length=total, label="workspace", file=sys.stderr, show_eta=True) as bar:
+        result = evaluate_workspace(
+            r,
+            grid,
+            kind=kind,  # type: ignore[arg-type]
+            wrench_set=wrench_set,
+            characteristic_length=characteristic_length,
+            cable_clearance=clearance,
+            platform_half_extents=None if platform_box is None else 0.5 * np.array(platform_box),
+            progress=bar.update,
+        )
+    summary = result.summary()
+    summary.update(
+        {
+            "robot": r.name,
+            "mass": None if wrench_set is None else [wrench_set.mass_min, wrench_set.mass_max],
+            "com_box": None
+            if wrench_set is None
+            else [wrench_set.com_min.tolist(), wrench_set.com_max.tolist()],
+            "orientations_rad": rpy.tolist(),
+            "files": ["workspace.png", "workspace.npz", "workspace.json"],
+        }
+    )
+    if path is not None:
+        inside_path = _path_inside(result, path)
+        summary["path_inside"] = inside_path
+    try:
+        with staged_directory(out) as stage:
+            result.save(stage / "workspace.npz")
+            what = f"{r.name}: {kind} workspace"
+            if wrench_set is not None:
+                lo_m, hi_m = wrench_set.mass_min, wrench_set.mass_max
+                what += f", {lo_m:g} kg" if lo_m == hi_m else f", {lo_m:g}–{hi_m:g} kg"
+            fig = plot_workspace(result, path=path, exit_points=ex, title=what)
+            fig.savefig(stage / "workspace.png", dpi=110)
+            atomic_write_json(stage / "workspace.json", to_jsonable(summary))
+    except ValueError as exc:  # pragma: no cover - matplotlib rendering problems
+        raise CableRobotError(f"cannot draw the workspace figure: {exc}") from exc
+    if as_json:
+        echo_json(summary)
+        return
+    click.echo(
+        f"{r.name}: {kind} workspace volume {result.volume:.4f} m³ "
+        f"({summary['points_inside']} of {summary['points']} grid points); written to {out}"
+    )
+
+
+def _path_inside(result: WorkspaceResult, path: np.ndarray) -> bool:
+    """Whether the grid point nearest to every sample of the polyline ``(n, 3)`` is inside."""
+    g = result.grid
+    pts = np.vstack([np.linspace(a, b, 50) for a, b in itertools.pairwise(path)])
+    near = [
+        np.abs(v[None, :] - pts[:, k, None]).argmin(axis=1) for k, v in enumerate((g.x, g.y, g.z))
+    ]
+    return bool(np.all(result.inside[near[0], near[1], near[2]]))
+
+
+def register(group: click.Group) -> None:
+    """Add this module's commands to the ``cablerobot`` group."""
+    for cmd in (statics, workspace):
+        group.add_command(cmd)

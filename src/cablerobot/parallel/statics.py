@@ -1,0 +1,693 @@
+"""Tension distribution for redundantly actuated cable-driven parallel robots.
+
+Statics (REFERENCE §2, eq. 3): the cables balance the external wrench ``w`` applied to the
+platform (gravity, payload, extra forces; force in N and moment about P in N·m, both in Fb)::
+
+    W t + w = 0,        t_min ≤ t ≤ t_max,
+
+with ``W`` the wrench matrix ``(6, m)`` and ``t`` the cable tensions (N, positive when the cable
+pulls). For ``m > 6`` cables the solution set is a polytope of dimension ``r = m − 6`` (the degree
+of redundancy) in the ``r``-dimensional null space of ``W``; a *tension distribution* picks one
+point of it, or reports that it is empty.
+
+Methods (all share the argument layout ``(wrench_matrix (..., 6, m), wrench (..., 6),
+tension_min (m,), tension_max (m,))`` and return a :class:`TensionDistribution`):
+
+``"qp"`` — :func:`qp_tensions`
+    Minimum 2-norm tensions within the bounds, solved exactly by the Goldfarb–Idnani dual
+    active-set method (``quadprog``). Complete: feasible exactly when a distribution exists (a
+    reported infeasibility is confirmed by a linear program, see below). The default.
+``"closed-form"`` — :func:`closed_form_tensions`
+    Pott's improved closed-form method (Pott, *An improved force distribution algorithm for
+    over-constrained cable-driven parallel robots*, 2014): ``t = t_m + W⁺(−w − W t_m)`` about the
+    middle of the bounds, then the cable violating its bounds the most is fixed at that bound and
+    removed, and the rest recomputed, until the tensions fit or fewer than 6 cables are left.
+    Fast, continuous, but *not complete*: it can report infeasible where a distribution exists.
+``"polygon"`` — :func:`polygon_tensions`
+    The feasible-polygon method for two degrees of redundancy (Gouttefarde, Lamaury, Reichert,
+    Bruckmann, *A versatile tension distribution algorithm for n-DOF parallel robots driven by
+    n+2 cables*, IEEE T-RO 31(6), 2015): ``t = t_p + N λ`` with ``t_p = −W⁺ w`` and ``N`` an
+    orthonormal basis of the null space; the ``2m`` bounds are half-planes in ``λ`` whose
+    intersection is the feasible polygon. We enumerate its vertices (every pair of bounding lines,
+    kept if it satisfies all bounds) instead of walking the boundary as the paper does; it returns
+    the polygon's centroid (the paper's choice, far from the bounds) or its point of minimum 2-norm
+    (which equals the QP solution). Complete.
+``"lp"`` — :func:`lp_tensions`
+    A linear feasibility program (``scipy.optimize.linprog``, HiGHS), used as the oracle.
+
+Continuity along a trajectory: every method here is a function of the pose alone (no memory), and
+the minimum-norm and centroid solutions are continuous functions of ``(W, w)`` wherever the
+feasible set has a non-empty interior, so tensions computed along a continuous path are continuous
+there (tested). Pott's method is continuous as long as the set of clipped cables does not change.
+
+Tolerances: a distribution is accepted when every bound holds within
+``BOUND_TOLERANCE · max(1, max|bound|)`` and ``‖W t + w‖ ≤ EQUILIBRIUM_TOLERANCE`` (N, N·m);
+every returned distribution is polished by the minimum-norm correction ``t −= W⁺(W t + w)``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import cache
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cablerobot.errors import CableRobotError, ShapeError
+from cablerobot.spatial import FloatArray, as_float_array
+
+if TYPE_CHECKING:
+    from cablerobot.parallel.robot import ParallelRobot
+
+#: Relative tolerance on the tension bounds (times ``max(1, max |finite bound|)``, N).
+BOUND_TOLERANCE = 1e-9
+#: Largest accepted equilibrium residual ``‖W t + w‖`` (N and N·m).
+EQUILIBRIUM_TOLERANCE = 1e-7
+#: Smallest singular value of ``W`` relative to its largest below which ``W`` is rank deficient.
+RANK_TOLERANCE = 1e-10
+
+Method = Literal["qp", "closed-form", "polygon", "lp"]
+#: The methods of :func:`distribute_tensions`; the first is the default (complete).
+METHODS: tuple[Method, ...] = ("qp", "closed-form", "polygon", "lp")
+PolygonPoint = Literal["centroid", "min-norm"]
+
+
+class StaticsError(CableRobotError, ValueError):
+    """A tension-distribution problem is ill-posed (bounds, sizes, method not applicable)."""
+
+
+@dataclass(frozen=True)
+class TensionDistribution:
+    """Cable tensions balancing an external wrench, for a batch of poses.
+
+    Attributes
+    ----------
+    tensions : ndarray, shape (..., m)
+        Tensions (N) within the bounds; ``nan`` where :attr:`feasible` is False.
+    feasible : ndarray of bool, shape (...)
+        Whether the method found tensions within the bounds in equilibrium.
+    residual : ndarray, shape (...)
+        ``‖W t + w‖`` (N, N·m mixed) of the returned tensions; ``nan`` where infeasible.
+    method : str
+        The method used (one of :data:`METHODS`).
+    """
+
+    tensions: FloatArray
+    feasible: NDArray[np.bool_]
+    residual: FloatArray
+    method: str
+
+    @property
+    def all_feasible(self) -> bool:
+        """True when every pose of the batch is feasible."""
+        return bool(np.all(self.feasible))
+
+
+@dataclass(frozen=True)
+class NullSpace:
+    """Particular solution and null space of ``W t = −w`` for a batch of poses.
+
+    Attributes
+    ----------
+    particular : ndarray, shape (..., m)
+        ``t_p = −W⁺ w`` (N), the minimum 2-norm solution of the equality alone.
+    basis : ndarray, shape (..., m, r)
+        Orthonormal basis ``N`` of the null space of ``W`` (``r = m − 6``), so that every
+        solution is ``t_p + N λ``; ``t_p`` is orthogonal to it.
+    pinv : ndarray, shape (..., m, 6)
+        ``W⁺`` (Moore–Penrose pseudo-inverse).
+    full_rank : ndarray of bool, shape (...)
+        False where ``W`` has rank < 6 (relative singular value below :data:`RANK_TOLERANCE`);
+        there the decomposition is not meaningful.
+    """
+
+    particular: FloatArray
+    basis: FloatArray
+    pinv: FloatArray
+    full_rank: NDArray[np.bool_]
+
+
+def check_problem(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Validate and broadcast a tension-distribution problem.
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+        ``W`` (unit wrenches of the cables, Fb, moments about P).
+    wrench : array_like, shape (..., 6)
+        External wrench ``w`` on the platform (N, N·m about P, Fb); broadcast against ``W``.
+    tension_min, tension_max : array_like, shape (m,)
+        Bounds (N), ``0 ≤ t_min ≤ t_max``; ``t_max`` may be ``inf``.
+
+    Returns
+    -------
+    W, w, lo, hi
+        ``W`` of shape ``(..., 6, m)``, ``w`` of shape ``(..., 6)`` (same leading shape), the bounds.
+
+    Raises
+    ------
+    ShapeError, StaticsError
+    """
+    mat = np.asarray(wrench_matrix, dtype=np.float64)
+    if mat.ndim < 2 or mat.shape[-2] != 6:
+        raise ShapeError(f"Expected `wrench_matrix` to have shape (..., 6, m), got {mat.shape}")
+    m = mat.shape[-1]
+    w = as_float_array(wrench, "wrench", (6,))
+    lo = np.broadcast_to(np.asarray(tension_min, dtype=np.float64), (m,))
+    hi = np.broadcast_to(np.asarray(tension_max, dtype=np.float64), (m,))
+    if not np.all(np.isfinite(lo)) or np.any(lo < 0.0):
+        raise StaticsError(f"tension_min must be finite and ≥ 0 N for every cable, got {lo}")
+    if np.any(hi < lo):
+        raise StaticsError(f"tension_max must be ≥ tension_min for every cable, got {hi} < {lo}")
+    if m < 6:
+        raise StaticsError(f"a 6-DoF platform needs at least 6 cables, the wrench matrix has {m}")
+    lead = np.broadcast_shapes(mat.shape[:-2], w.shape[:-1])
+    mat = np.broadcast_to(mat, (*lead, 6, m))
+    w = np.broadcast_to(w, (*lead, 6))
+    return mat, w, lo, hi
+
+
+def _bound_tol(lo: FloatArray, hi: FloatArray) -> float:
+    finite = np.concatenate([lo, hi[np.isfinite(hi)]])
+    return BOUND_TOLERANCE * max(1.0, float(np.max(np.abs(finite))))
+
+
+def equilibrium_residual(
+    wrench_matrix: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
+) -> FloatArray:
+    """``‖W t + w‖`` (N and N·m, Euclidean norm of the 6-vector).
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+    tensions : array_like, shape (..., m)
+        Cable tensions (N).
+    wrench : array_like, shape (..., 6)
+        External wrench on the platform (N, N·m about P, Fb).
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    mat = np.asarray(wrench_matrix, dtype=np.float64)
+    t = np.asarray(tensions, dtype=np.float64)
+    w = as_float_array(wrench, "wrench", (6,))
+    out: FloatArray = np.linalg.norm(np.einsum("...ij,...j->...i", mat, t) + w, axis=-1)
+    return out
+
+
+def null_space(wrench_matrix: ArrayLike, wrench: ArrayLike) -> NullSpace:
+    """Particular minimum-norm solution and orthonormal null space of ``W t = −w`` (by SVD).
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+    wrench : array_like, shape (..., 6)
+        External wrench (N, N·m about P, Fb), broadcast against ``W``.
+
+    Returns
+    -------
+    NullSpace
+    """
+    mat = np.asarray(wrench_matrix, dtype=np.float64)
+    w = as_float_array(wrench, "wrench", (6,))
+    u, s, vt = np.linalg.svd(mat, full_matrices=True)
+    full_rank = s[..., -1] > RANK_TOLERANCE * s[..., 0]
+    inv_s = np.where(s > RANK_TOLERANCE * s[..., :1], 1.0 / np.where(s > 0.0, s, 1.0), 0.0)
+    v6 = np.swapaxes(vt[..., :6, :], -1, -2)  # (..., m, 6)
+    pinv = np.einsum("...ik,...k,...jk->...ij", v6, inv_s, u)
+    particular = -np.einsum("...ij,...j->...i", pinv, w)
+    basis = np.swapaxes(vt[..., 6:, :], -1, -2)
+    return NullSpace(particular, np.ascontiguousarray(basis), pinv, full_rank)
+
+
+def _finish(
+    mat: FloatArray,
+    w: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    tensions: FloatArray,
+    ok: NDArray[np.bool_],
+    method: str,
+) -> TensionDistribution:
+    """Polish equilibrium, re-check bounds and residual, and package the result."""
+    t = np.where(ok[..., None], tensions, 0.0)
+    err = np.einsum("...ij,...j->...i", mat, t) + w
+    gram = mat @ np.swapaxes(mat, -1, -2)
+    try:
+        corr = np.einsum("...ji,...j->...i", mat, np.linalg.solve(gram, err[..., None])[..., 0])
+    except np.linalg.LinAlgError:
+        corr = np.einsum("...ij,...j->...i", np.linalg.pinv(mat), err)
+    t = t - corr
+    residual = np.linalg.norm(np.einsum("...ij,...j->...i", mat, t) + w, axis=-1)
+    tol = _bound_tol(lo, hi)
+    inside = np.all((t >= lo - tol) & (t <= hi + tol), axis=-1)
+    good = ok & inside & (residual <= EQUILIBRIUM_TOLERANCE)
+    t = np.where(good[..., None], t, np.nan)
+    residual = np.where(good, residual, np.nan)
+    return TensionDistribution(t, np.asarray(good, dtype=bool), residual, method)
+
+
+# --------------------------------------------------------------------------- closed form (Pott)
+
+
+def closed_form_tensions(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+) -> TensionDistribution:
+    """Pott's improved closed-form tension distribution, vectorised over a batch of poses.
+
+    Starting from the middle of the bounds ``t_m = (t_min + t_max)/2``, the free cables get
+    ``t_f = t_m,f + W_f⁺(−w − W_fix t_fix − W_f t_m,f)``; while a free cable violates its bounds,
+    the one with the largest violation is fixed at the bound it violates and removed. Fails
+    (infeasible) when a cable must be fixed and only 6 free cables remain, or when the free cables'
+    wrench matrix loses rank. Not complete: a failure does not prove that no distribution exists.
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+        ``W`` (Fb, moments about P).
+    wrench : array_like, shape (..., 6)
+        External wrench on the platform ``w`` (N, N·m about P, Fb).
+    tension_min, tension_max : array_like, shape (m,)
+        Tension bounds (N); both must be finite.
+
+    Returns
+    -------
+    TensionDistribution
+        Method ``"closed-form"``.
+
+    Raises
+    ------
+    StaticsError
+        If a maximum tension is infinite (the method needs the middle of the bounds).
+    """
+    mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
+    if not np.all(np.isfinite(hi)):
+        raise StaticsError("the closed-form method needs a finite tension_max for every cable")
+    lead, m = mat.shape[:-2], mat.shape[-1]
+    W = mat.reshape(-1, 6, m)
+    wf = w.reshape(-1, 6)
+    n = W.shape[0]
+    tm = 0.5 * (lo + hi)
+    tol = _bound_tol(lo, hi)
+    out = np.empty((n, m))
+    ok = np.zeros(n, dtype=bool)
+    # Poses still iterating, their free-cable mask and the values of fixed cables.
+    idx = np.arange(n)
+    free = np.ones((n, m), dtype=bool)
+    base = np.broadcast_to(tm, (n, m)).copy()
+    for _ in range(m - 5):
+        Wi = W[idx]
+        fi = free
+        rhs = -wf[idx] - np.einsum("kij,kj->ki", Wi, base)
+        wfree = Wi * fi[:, None, :]
+        gram = wfree @ np.swapaxes(wfree, 1, 2)
+        try:
+            y = np.linalg.solve(gram, rhs[..., None])[..., 0]
+            singular = np.zeros(len(idx), dtype=bool)
+        except np.linalg.LinAlgError:
+            y = np.zeros_like(rhs)
+            singular = np.zeros(len(idx), dtype=bool)
+            for k in range(len(idx)):
+                try:
+                    y[k] = np.linalg.solve(gram[k], rhs[k])
+                except np.linalg.LinAlgError:
+                    singular[k] = True
+        t = base + np.einsum("kij,ki->kj", wfree, y)
+        viol = np.maximum(lo - t, t - hi) * fi
+        worst = np.argmax(viol, axis=1)
+        worst_v = viol[np.arange(len(idx)), worst]
+        good = (worst_v <= tol) & ~singular
+        out[idx[good]] = t[good]
+        ok[idx[good]] = True
+        nfree = fi.sum(axis=1)
+        cont = ~good & ~singular & (nfree > 6)
+        if not np.any(cont):
+            break
+        rows = np.nonzero(cont)[0]
+        col = worst[rows]
+        tv = t[rows, col]
+        base[rows, col] = np.where(tv < lo[col], lo[col], hi[col])
+        free[rows, col] = False
+        idx, free, base = idx[rows], free[rows], base[rows]
+    result = _finish(W, wf, lo, hi, out, ok, "closed-form")
+    return _reshape(result, lead, m)
+
+
+def _reshape(result: TensionDistribution, lead: tuple[int, ...], m: int) -> TensionDistribution:
+    return TensionDistribution(
+        result.tensions.reshape(*lead, m),
+        result.feasible.reshape(lead),
+        result.residual.reshape(lead),
+        result.method,
+    )
+
+
+# --------------------------------------------------------------------------- polygon (r = 2)
+
+
+@cache
+def _line_pairs(m: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Index pairs of the 2m bounding lines (cable i's lower bound is line i, its upper i + m),
+    without the parallel pairs (i, i + m)."""
+    pairs = [(p, q) for p, q in itertools.combinations(range(2 * m), 2) if q != p + m]
+    arr = np.array(pairs, dtype=np.intp)
+    return arr[:, 0].copy(), arr[:, 1].copy()
+
+
+def _halfplanes(
+    basis: FloatArray, particular: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Constraints ``A λ ≥ b`` of ``t_min ≤ t_p + N λ ≤ t_max``: A (n, 2m, r), b (n, 2m)."""
+    a = np.concatenate([basis, -basis], axis=1)
+    b = np.concatenate([lo - particular, particular - hi], axis=1)
+    return a, b
+
+
+def polygon_vertices(
+    basis: FloatArray,
+    particular: FloatArray,
+    tension_min: FloatArray,
+    tension_max: FloatArray,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Candidate vertices of the feasible polygon in null-space coordinates (two redundancies).
+
+    Parameters
+    ----------
+    basis : ndarray, shape (n, m, 2)
+        Null-space basis ``N``.
+    particular : ndarray, shape (n, m)
+        Particular solution ``t_p`` (N).
+    tension_min, tension_max : ndarray, shape (m,)
+        Bounds (N); infinite upper bounds are ignored (their lines are at infinity).
+
+    Returns
+    -------
+    vertices : ndarray, shape (n, P, 2)
+        Intersections ``λ`` (N) of every non-parallel pair of bounding lines.
+    valid : ndarray of bool, shape (n, P)
+        Which of them satisfy every bound (within tolerance): the polygon's vertices. The polygon
+        is empty exactly when none is valid (it is pointed since ``N`` has full column rank).
+    """
+    m = basis.shape[1]
+    a, b = _halfplanes(basis, particular, tension_min, tension_max)
+    p, q = _line_pairs(m)
+    ap, aq, bp, bq = a[:, p], a[:, q], b[:, p], b[:, q]
+    det = ap[..., 0] * aq[..., 1] - ap[..., 1] * aq[..., 0]
+    finite = np.isfinite(bp) & np.isfinite(bq) & (np.abs(det) > 1e-12)
+    safe = np.where(finite, det, 1.0)
+    lam = np.stack(
+        [
+            (bp * aq[..., 1] - bq * ap[..., 1]) / safe,
+            (ap[..., 0] * bq - aq[..., 0] * bp) / safe,
+        ],
+        axis=-1,
+    )
+    lam = np.where(finite[..., None], lam, 0.0)
+    slack = np.einsum("nsr,npr->nps", a, lam) - b[:, None, :]
+    tol = _bound_tol(tension_min, tension_max)
+    valid = finite & np.all(slack >= -tol, axis=-1)
+    return lam, valid
+
+
+def _polygon_point(
+    lam: FloatArray, valid: NDArray[np.bool_], point: PolygonPoint, origin_inside: NDArray[np.bool_]
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Centroid or minimum-norm point of the polygons given by their valid vertices
+    (``origin_inside``: whether ``λ = 0`` satisfies every bound)."""
+    has: NDArray[np.bool_] = np.asarray(valid.any(axis=1), dtype=bool)
+    cnt = np.maximum(valid.sum(axis=1), 1)
+    mean = np.where(valid[..., None], lam, 0.0).sum(axis=1) / cnt[:, None]
+    ang = np.arctan2(lam[..., 1] - mean[:, None, 1], lam[..., 0] - mean[:, None, 0])
+    ang = np.where(valid, ang, np.inf)
+    order = np.argsort(ang, axis=1)
+    v = np.take_along_axis(lam, order[..., None], axis=1)
+    first = v[:, :1, :]
+    sorted_valid = np.take_along_axis(valid, order, axis=1)
+    v = np.where(sorted_valid[..., None], v, first)
+    nxt = np.roll(v, -1, axis=1)
+    if point == "centroid":
+        cross = v[..., 0] * nxt[..., 1] - nxt[..., 0] * v[..., 1]
+        area = 0.5 * cross.sum(axis=1)
+        cx = ((v[..., 0] + nxt[..., 0]) * cross).sum(axis=1)
+        cy = ((v[..., 1] + nxt[..., 1]) * cross).sum(axis=1)
+        scale = np.maximum(np.abs(v - mean[:, None, :]).max(axis=(1, 2)), 1.0)
+        big = np.abs(area) > 1e-9 * scale**2
+        safe = np.where(big, 6.0 * area, 1.0)
+        cen = np.stack([cx / safe, cy / safe], axis=-1)
+        chosen: FloatArray = np.where(big[:, None], cen, mean)
+        return chosen, has
+    # Minimum-norm point: the origin if inside, else the closest point of the boundary.
+    d = nxt - v
+    dd = np.einsum("npr,npr->np", d, d)
+    tau = np.clip(-np.einsum("npr,npr->np", v, d) / np.where(dd > 0.0, dd, 1.0), 0.0, 1.0)
+    close = v + tau[..., None] * d
+    dist = np.einsum("npr,npr->np", close, close)
+    best = np.take_along_axis(close, np.argmin(dist, axis=1)[:, None, None], axis=1)[:, 0]
+    nearest: FloatArray = np.where(origin_inside[:, None], 0.0, best)
+    return nearest, has
+
+
+def polygon_tensions(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+    *,
+    point: PolygonPoint = "centroid",
+) -> TensionDistribution:
+    """Feasible-polygon tension distribution for two degrees of redundancy (Gouttefarde 2015).
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m) with m = 8
+        ``W`` (Fb, moments about P).
+    wrench : array_like, shape (..., 6)
+        External wrench on the platform ``w`` (N, N·m about P, Fb).
+    tension_min, tension_max : array_like, shape (m,)
+        Tension bounds (N); both finite (the polygon must be bounded).
+    point : {"centroid", "min-norm"}
+        Which point of the polygon to return: its centroid (the paper's choice) or the point of
+        minimum 2-norm of the tensions (the QP's solution).
+
+    Returns
+    -------
+    TensionDistribution
+        Method ``"polygon"``; infeasible exactly where the polygon is empty (or ``W`` is rank
+        deficient).
+
+    Raises
+    ------
+    StaticsError
+        If ``m ≠ 8`` or a maximum tension is infinite.
+    """
+    mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
+    lead, m = mat.shape[:-2], mat.shape[-1]
+    if m != 8:
+        raise StaticsError(
+            f"the polygon method needs two degrees of redundancy (8 cables), got {m} cables"
+        )
+    if not np.all(np.isfinite(hi)):
+        raise StaticsError("the polygon method needs a finite tension_max for every cable")
+    W = mat.reshape(-1, 6, m)
+    wf = w.reshape(-1, 6)
+    ns = null_space(W, wf)
+    lam, valid = polygon_vertices(ns.basis, ns.particular, lo, hi)
+    inside = np.all(
+        (ns.particular >= lo - _bound_tol(lo, hi)) & (ns.particular <= hi + _bound_tol(lo, hi)),
+        axis=1,
+    )
+    best, has = _polygon_point(lam, valid, point, inside)
+    t = ns.particular + np.einsum("nmr,nr->nm", ns.basis, best)
+    result = _finish(W, wf, lo, hi, t, has & ns.full_rank, "polygon")
+    return _reshape(result, lead, m)
+
+
+# --------------------------------------------------------------------------- QP and LP
+
+
+def _lp_single(
+    mat: FloatArray, w: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[bool, FloatArray]:
+    from scipy.optimize import linprog
+
+    m = mat.shape[1]
+    bounds = [
+        (float(a), None if not np.isfinite(b) else float(b)) for a, b in zip(lo, hi, strict=True)
+    ]
+    res = linprog(
+        np.ones(m), A_eq=mat, b_eq=-w, bounds=bounds, method="highs", options={"presolve": True}
+    )
+    if res.status == 0:
+        return True, np.asarray(res.x, dtype=np.float64)
+    return False, np.full(m, np.nan)
+
+
+def lp_tensions(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+) -> TensionDistribution:
+    """Feasibility by linear programming (HiGHS): minimum 1-norm tensions within the bounds.
+
+    The oracle of the other methods (one LP per pose, a few ms each). Parameters and result as in
+    :func:`qp_tensions`; method ``"lp"``.
+    """
+    mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
+    lead, m = mat.shape[:-2], mat.shape[-1]
+    W = mat.reshape(-1, 6, m)
+    wf = w.reshape(-1, 6)
+    t = np.full((W.shape[0], m), np.nan)
+    ok = np.zeros(W.shape[0], dtype=bool)
+    for k in range(W.shape[0]):
+        ok[k], t[k] = _lp_single(W[k], wf[k], lo, hi)
+    return _reshape(_finish(W, wf, lo, hi, t, ok, "lp"), lead, m)
+
+
+def _qp_single(
+    mat: FloatArray,
+    w: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    reference: FloatArray | None,
+) -> tuple[bool, FloatArray]:
+    import quadprog  # type: ignore[import-not-found]
+
+    m = mat.shape[1]
+    upper = np.isfinite(hi)
+    constraints = np.hstack([mat.T, np.eye(m), -np.eye(m)[:, upper]])
+    rhs = np.concatenate([-w, lo, -hi[upper]])
+    linear = np.zeros(m) if reference is None else reference
+    try:
+        x = quadprog.solve_qp(np.eye(m), linear, constraints, rhs, 6)[0]
+    except ValueError:
+        # "constraints are inconsistent" — also raised for a rank-deficient W; let the LP decide.
+        return _lp_single(mat, w, lo, hi)
+    return True, np.asarray(x, dtype=np.float64)
+
+
+def qp_tensions(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+    *,
+    reference: ArrayLike | None = None,
+) -> TensionDistribution:
+    """Minimum 2-norm tension distribution within the bounds (quadratic programming).
+
+    Solves ``min ‖t − t_ref‖²`` subject to ``W t + w = 0`` and ``t_min ≤ t ≤ t_max`` exactly with
+    the Goldfarb–Idnani dual active-set method (``quadprog``), one pose at a time. When it reports
+    the constraints inconsistent, a linear program (HiGHS) decides, so the method is complete.
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+        ``W`` (Fb, moments about P).
+    wrench : array_like, shape (..., 6)
+        External wrench on the platform ``w`` (N, N·m about P, Fb).
+    tension_min, tension_max : array_like, shape (m,)
+        Tension bounds (N); ``tension_max`` may be ``inf``.
+    reference : array_like, shape (m,), optional
+        ``t_ref`` (N): the tensions to stay closest to; default zero (minimum 2-norm).
+
+    Returns
+    -------
+    TensionDistribution
+        Method ``"qp"``.
+    """
+    mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
+    lead, m = mat.shape[:-2], mat.shape[-1]
+    ref = None if reference is None else as_float_array(reference, "reference", (m,))
+    W = mat.reshape(-1, 6, m)
+    wf = w.reshape(-1, 6)
+    t = np.full((W.shape[0], m), np.nan)
+    ok = np.zeros(W.shape[0], dtype=bool)
+    for k in range(W.shape[0]):
+        ok[k], t[k] = _qp_single(W[k], wf[k], lo, hi, ref)
+    return _reshape(_finish(W, wf, lo, hi, t, ok, "qp"), lead, m)
+
+
+def distribute_tensions(
+    wrench_matrix: ArrayLike,
+    wrench: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+    *,
+    method: Method = "qp",
+) -> TensionDistribution:
+    """Tension distribution by the named method (see the module docstring).
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+    wrench : array_like, shape (..., 6)
+        External wrench on the platform (N, N·m about P, Fb).
+    tension_min, tension_max : array_like, shape (m,)
+        Tension bounds (N).
+    method : {"qp", "closed-form", "polygon", "lp"}
+        ``"qp"`` (default) and ``"lp"`` and ``"polygon"`` are complete; ``"closed-form"`` is not.
+
+    Returns
+    -------
+    TensionDistribution
+    """
+    if method == "qp":
+        return qp_tensions(wrench_matrix, wrench, tension_min, tension_max)
+    if method == "closed-form":
+        return closed_form_tensions(wrench_matrix, wrench, tension_min, tension_max)
+    if method == "polygon":
+        return polygon_tensions(wrench_matrix, wrench, tension_min, tension_max)
+    if method == "lp":
+        return lp_tensions(wrench_matrix, wrench, tension_min, tension_max)
+    raise StaticsError(f"unknown tension-distribution method {method!r}; expected one of {METHODS}")
+
+
+def robot_tensions(
+    robot: ParallelRobot,
+    pose: ArrayLike,
+    *,
+    mass: float | None = None,
+    center_of_mass: ArrayLike | None = None,
+    extra_wrench: ArrayLike | None = None,
+    method: Method = "qp",
+) -> TensionDistribution:
+    """Tensions holding a robot's platform still at poses ``(..., 6)`` under gravity.
+
+    Solves ``W(X) t + w_g(X) + w_e = 0`` within the robot's tension bounds.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    pose : array_like, shape (..., 6)
+        Platform poses (m, rad).
+    mass : float, optional
+        Total mass carried by the cables (kg): platform and payload; default the platform's.
+    center_of_mass : array_like, shape (3,), optional
+        Centre of mass in Fp relative to P (m); default the platform's.
+    extra_wrench : array_like, shape (..., 6), optional
+        Other external wrench on the platform (N, N·m about P, Fb); default none.
+    method : {"qp", "closed-form", "polygon", "lp"}
+
+    Returns
+    -------
+    TensionDistribution
+    """
+    x = as_float_array(pose, "pose", (6,))
+    w = robot.gravity_wrench(x, mass, center_of_mass)
+    if extra_wrench is not None:
+        w = w + as_float_array(extra_wrench, "extra_wrench", (6,))
+    return distribute_tensions(
+        robot.wrench_matrix(x), w, robot.tension_min, robot.tension_max, method=method
+    )

@@ -1,0 +1,838 @@
+"""Workspaces of cable-driven parallel robots, vectorised over grids of poses.
+
+Kinds (all evaluated at the poses of a :class:`PoseGrid`: a box grid of positions of P times a set
+of orientations):
+
+wrench-feasible
+    Poses where the cables, within ``[t_min, t_max]``, balance *every* external wrench of a
+    :class:`WrenchSet` (payload mass range, centre-of-mass box, extra wrenches). The available
+    wrench set ``Z = {W t : t_min ≤ t ≤ t_max}`` is a zonotope and the required set (``−w`` for the
+    external wrenches ``w``) is the convex hull of the set's vertices, so checking the vertices is
+    exact.
+static
+    Poses where the platform's weight alone is balanced with non-negative tensions (``t_min = 0``,
+    no upper bound).
+wrench-closure
+    Poses where the cables can balance any wrench with positive tensions (fully constrained
+    robots): the columns of ``W`` positively span R⁶.
+
+The continuous measure is the *capacity margin* (Guay, Cardou, Cruz-Ruiz, Caro, *Measuring how
+well a structure supports varying external wrenches*, 2014; Ruiz et al. 2015): the signed
+Euclidean distance from the required wrenches to the boundary of the zonotope, positive inside.
+It is computed by the hyperplane-shifting method (Bouchard, Gosselin, Moore 2010): every facet of
+the zonotope is parallel to a hyperplane spanned by 5 columns of ``W``; for a subset S of 5 cables
+(complement R, ``|R| = r + 1``) the normal ``n`` has ``Wᵀ n = z`` with ``z_S = 0`` and ``z_R`` the
+generalised cross product of the rows R of the null-space basis ``N`` (``z ⊥ null(W)``), so that
+the support value is ``h(n) = Σ_{j∈R} max(z_j t_min,j, z_j t_max,j)``, ``n · w_req = z · t_p`` with
+``t_p = W⁺ w_req`` and ``‖n‖ = ‖S⁻¹ V₆ᵀ z‖`` from the SVD of ``W``. The margin is
+``min over facets, both orientations and the wrench vertices of (h(n) − n·w_req)/‖n‖``. Inside,
+it is the exact distance to the boundary; outside it is negative and its magnitude is the largest
+facet violation (a lower bound of the distance). Feasible ⇔ margin ≥ 0 (exact, no LP needed);
+``C(m, 5)`` facets per pose (56 for 8 cables).
+
+Units: forces (N) and moments (N·m) are mixed in one Euclidean norm; ``characteristic_length``
+``L`` (m) divides the moments first, so the margin is in N with moments counted as ``M / L``
+(``L = 1 m`` by default). Feasibility does not depend on ``L``.
+
+Interference: cable–cable (straight segments closer than a clearance, pairs sharing an end point
+excluded) and cable–platform (a cable segment entering the platform, modelled as a box centred on
+P, aligned with Fp).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cablerobot.errors import ShapeError
+from cablerobot.outputs import atomic_write_bytes
+from cablerobot.parallel.geometry import inverse_geometry
+from cablerobot.parallel.statics import (
+    RANK_TOLERANCE,
+    StaticsError,
+    check_problem,
+    lp_tensions,
+)
+from cablerobot.spatial import GRAVITY, FloatArray, as_float_array, rpy_to_matrix
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from cablerobot.parallel.robot import ParallelRobot
+
+#: Poses evaluated at once (keeps the working set in cache).
+CHUNK = 4096
+#: Capacity margin (N) above which a pose counts as feasible: a small negative slack for round-off.
+MARGIN_TOLERANCE = -1e-7
+
+WorkspaceKind = Literal["wrench-feasible", "static", "wrench-closure"]
+
+
+# --------------------------------------------------------------------------- wrench sets
+
+
+def _frozen(values: ArrayLike) -> FloatArray:
+    arr = np.array(values, dtype=np.float64)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class WrenchSet:
+    """External wrenches the platform must withstand at every pose.
+
+    Gravity on a mass ``M ∈ [mass_min, mass_max]`` whose centre of mass lies anywhere in the box
+    ``[com_min, com_max]`` (in Fp, relative to P), plus any wrench of the convex hull of
+    ``extra_wrenches``. The gravity wrench is bilinear in (M, s_G), so the hull of all required
+    wrenches is spanned by the box corners: :meth:`vertices` returns them.
+
+    Attributes
+    ----------
+    mass_min, mass_max : float
+        Total mass carried by the cables (kg), ``0 ≤ mass_min ≤ mass_max``.
+    com_min, com_max : ndarray, shape (3,)
+        Corners of the centre-of-mass box in Fp relative to P (m).
+    extra_wrenches : ndarray, shape (k, 6)
+        Vertices of the extra external wrenches (N, N·m about P, in Fb); ``zeros((1, 6))`` for none.
+    gravity : ndarray, shape (3,)
+        Gravity acceleration in Fb (m/s²).
+    """
+
+    mass_min: float
+    mass_max: float
+    com_min: FloatArray
+    com_max: FloatArray
+    extra_wrenches: FloatArray = field(default_factory=lambda: _frozen(np.zeros((1, 6))))
+    gravity: FloatArray = field(default_factory=lambda: _frozen(GRAVITY))
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.mass_min <= self.mass_max:
+            raise StaticsError(
+                f"expected 0 ≤ mass_min ≤ mass_max (kg), got {self.mass_min}, {self.mass_max}"
+            )
+        lo = as_float_array(self.com_min, "com_min", (3,))
+        hi = as_float_array(self.com_max, "com_max", (3,))
+        if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
+            raise StaticsError(f"expected com_min ≤ com_max, shape (3,) each, got {lo}, {hi}")
+        extra = as_float_array(self.extra_wrenches, "extra_wrenches", (6,))
+        if extra.ndim != 2 or extra.shape[0] < 1:
+            raise ShapeError(f"Expected `extra_wrenches` to have shape (k, 6), got {extra.shape}")
+        object.__setattr__(self, "com_min", _frozen(lo))
+        object.__setattr__(self, "com_max", _frozen(hi))
+        object.__setattr__(self, "extra_wrenches", _frozen(extra))
+        object.__setattr__(self, "gravity", _frozen(as_float_array(self.gravity, "gravity", (3,))))
+
+    @classmethod
+    def payload(
+        cls,
+        *,
+        mass: float,
+        center_of_mass: ArrayLike,
+        mass_max: float | None = None,
+        com_range: ArrayLike | None = None,
+        extra_wrenches: ArrayLike | None = None,
+    ) -> WrenchSet:
+        """A wrench set from a mass (range) and a centre of mass (± a half range per axis).
+
+        Parameters
+        ----------
+        mass : float
+            Total mass (kg); the lower end of the range if ``mass_max`` is given.
+        center_of_mass : array_like, shape (3,)
+            Centre of the centre-of-mass box in Fp relative to P (m).
+        mass_max : float, optional
+            Upper end of the mass range (kg); default ``mass``.
+        com_range : array_like, shape (3,), optional
+            Half widths of the centre-of-mass box (m); default zero.
+        extra_wrenches : array_like, shape (k, 6), optional
+            Vertices of extra wrenches (N, N·m about P, Fb); default none.
+        """
+        c = as_float_array(center_of_mass, "center_of_mass", (3,))
+        h = (
+            np.zeros(3)
+            if com_range is None
+            else np.abs(as_float_array(com_range, "com_range", (3,)))
+        )
+        extra = np.zeros((1, 6)) if extra_wrenches is None else np.atleast_2d(extra_wrenches)
+        return cls(
+            float(mass),
+            float(mass if mass_max is None else mass_max),
+            _frozen(c - h),
+            _frozen(c + h),
+            _frozen(extra),
+        )
+
+    def corner_parameters(self) -> tuple[FloatArray, FloatArray]:
+        """Distinct masses ``(a,)`` (kg) and centre-of-mass corners ``(b, 3)`` (m, Fp)."""
+        masses = np.unique([self.mass_min, self.mass_max])
+        axes = [np.unique([lo, hi]) for lo, hi in zip(self.com_min, self.com_max, strict=True)]
+        corners = np.array(list(itertools.product(*axes)), dtype=np.float64)
+        return masses, corners
+
+    def vertices(self, pose: ArrayLike) -> FloatArray:
+        """External wrenches spanning the set at poses ``(..., 6)``: shape ``(..., K, 6)``.
+
+        Force (N) and moment about P (N·m), in Fb: ``[M g ; (bRp s_G) × M g] + w_extra``.
+        """
+        x = as_float_array(pose, "pose", (6,))
+        masses, corners = self.corner_parameters()
+        rot = rpy_to_matrix(x[..., 3:])
+        arms = np.einsum("...ij,cj->...ci", rot, corners)  # (..., b, 3)
+        mg = masses[:, None] * self.gravity  # (a, 3)
+        force = np.broadcast_to(mg[:, None, :], (*x.shape[:-1], len(masses), len(corners), 3))
+        moment = np.cross(arms[..., None, :, :], mg[:, None, :])
+        grav = np.concatenate([force, moment], axis=-1).reshape(*x.shape[:-1], -1, 6)
+        out = grav[..., :, None, :] + self.extra_wrenches
+        return out.reshape(*x.shape[:-1], -1, 6)
+
+
+# --------------------------------------------------------------------------- capacity margin
+
+
+@cache
+def _facet_sets(m: int) -> NDArray[np.intp]:
+    """Complements R (size m − 5) of every 5-subset of the m cables, shape (C(m, 5), m − 5)."""
+    rows = [sorted(set(range(m)) - set(s)) for s in itertools.combinations(range(m), 5)]
+    return np.array(rows, dtype=np.intp).reshape(len(rows), m - 5)
+
+
+def _facet_z(basis: FloatArray, sets: NDArray[np.intp]) -> FloatArray:
+    """``z_R``: generalised cross products of the rows R of the null-space basis (n, F, r + 1)."""
+    n, _, r = basis.shape
+    if r == 0:
+        return np.ones((n, sets.shape[0], 1))
+    rows = basis[:, sets, :]  # (n, F, r+1, r)
+    if r == 1:
+        return np.stack([rows[..., 1, 0], -rows[..., 0, 0]], axis=-1)
+    if r == 2:
+        a, b = rows[..., 0], rows[..., 1]
+        return np.cross(a, b)
+    out = np.empty((*rows.shape[:2], r + 1))
+    for k in range(r + 1):
+        minor = np.delete(rows, k, axis=2)
+        out[..., k] = (-1.0) ** k * np.linalg.det(minor)
+    return out
+
+
+def _margin_chunk(
+    mat: FloatArray,
+    wrenches: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    *,
+    closure: bool = False,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Capacity margins (n, K) for W (n, 6, m) and external wrenches (n, K, 6); rank flags (n,)."""
+    m = mat.shape[-1]
+    sets = _facet_sets(m)
+    u, s, vt = np.linalg.svd(mat, full_matrices=True)
+    full = s[:, -1] > RANK_TOLERANCE * s[:, 0]
+    inv_s = 1.0 / np.where(s > 0.0, s, 1.0)
+    v6 = np.swapaxes(vt[:, :6, :], 1, 2)  # (n, m, 6)
+    basis = np.swapaxes(vt[:, 6:, :], 1, 2)  # (n, m, r)
+    z = _facet_z(basis, sets)  # (n, F, r+1)
+    nvec = np.einsum("nfk,nfkj->nfj", z, v6[:, sets, :]) * inv_s[:, None, :]
+    norm = np.linalg.norm(nvec, axis=-1)  # (n, F)
+    degenerate = np.linalg.norm(z, axis=-1) < 1e-9
+    if closure:
+        tol = 1e-9 * np.linalg.norm(z, axis=-1, keepdims=True)
+        both = np.any(z > tol, axis=-1) & np.any(z < -tol, axis=-1)
+        ok = np.all(both | degenerate, axis=-1) & full
+        return np.where(ok, np.inf, -np.inf)[:, None], full
+    lo_r, hi_r = lo[sets], hi[sets]  # (F, r+1)
+    pos, neg = np.maximum(z, 0.0), np.minimum(z, 0.0)
+    with np.errstate(invalid="ignore"):
+        h_plus = (np.where(pos > 0.0, pos * hi_r, 0.0) + neg * lo_r).sum(axis=-1)
+        h_minus = (np.where(neg < 0.0, -neg * hi_r, 0.0) - pos * lo_r).sum(axis=-1)
+    # Particular solutions t_p = W⁺ w_req = −W⁺ w for every wrench vertex: (n, K, m).
+    uw = np.einsum("nji,nkj->nki", u, wrenches) * inv_s[:, None, :]
+    tp = -np.einsum("nmi,nki->nkm", v6, uw)
+    dreq = np.einsum("nfr,nkfr->nkf", z, tp[:, :, sets])  # (n, K, F)
+    safe = np.where(degenerate, 1.0, norm)[:, None, :]
+    d_plus = (h_plus[:, None, :] - dreq) / safe
+    d_minus = (h_minus[:, None, :] + dreq) / safe
+    d = np.minimum(d_plus, d_minus)
+    d = np.where(degenerate[:, None, :], np.inf, d)
+    return d.min(axis=-1), full
+
+
+def _scaled(mat: FloatArray, wrenches: FloatArray, length: float) -> tuple[FloatArray, FloatArray]:
+    if not length > 0.0:
+        raise StaticsError(f"characteristic_length must be > 0 m, got {length}")
+    scale = np.array([1.0, 1.0, 1.0, 1.0 / length, 1.0 / length, 1.0 / length])
+    return mat * scale[:, None], wrenches * scale
+
+
+def capacity_margin(
+    wrench_matrix: ArrayLike,
+    wrenches: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+    *,
+    characteristic_length: float = 1.0,
+) -> FloatArray:
+    """Capacity margin of a set of external wrenches (hyperplane shifting), batched.
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+        ``W`` (Fb, moments about P).
+    wrenches : array_like, shape (..., K, 6)
+        Vertices of the external wrenches on the platform (N, N·m about P, Fb); the cables must
+        supply ``−w`` for each.
+    tension_min, tension_max : array_like, shape (m,)
+        Tension bounds (N); ``tension_max`` may be ``inf``.
+    characteristic_length : float, keyword-only
+        ``L`` (m): moments are divided by it before distances are measured (default 1 m).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Signed distance (N) of the worst wrench vertex to the boundary of the available wrench
+        zonotope; ≥ 0 exactly when every wrench is feasible. ``+inf`` if unbounded (no finite
+        facet limits it), ``nan`` where ``W`` is rank deficient.
+    """
+    mat = np.asarray(wrench_matrix, dtype=np.float64)
+    wr = as_float_array(wrenches, "wrenches", (6,))
+    if wr.ndim < 2:
+        raise ShapeError(f"Expected `wrenches` to have shape (..., K, 6), got {wr.shape}")
+    mat, _, lo, hi = check_problem(mat, np.zeros(6), tension_min, tension_max)
+    lead = np.broadcast_shapes(mat.shape[:-2], wr.shape[:-2])
+    m = mat.shape[-1]
+    mat = np.broadcast_to(mat, (*lead, 6, m)).reshape(-1, 6, m)
+    wr = np.broadcast_to(wr, (*lead, *wr.shape[-2:])).reshape(-1, wr.shape[-2], 6)
+    mat, wr = _scaled(mat, wr, characteristic_length)
+    out = np.empty(mat.shape[0])
+    for s in range(0, mat.shape[0], CHUNK):
+        e = min(s + CHUNK, mat.shape[0])
+        d, full = _margin_chunk(mat[s:e], wr[s:e], lo, hi)
+        out[s:e] = np.where(full, d.min(axis=-1), np.nan)
+    return out.reshape(lead)
+
+
+def wrench_feasible(
+    wrench_matrix: ArrayLike,
+    wrenches: ArrayLike,
+    tension_min: ArrayLike,
+    tension_max: ArrayLike,
+) -> NDArray[np.bool_]:
+    """Whether every external wrench of a set can be balanced within the tension bounds.
+
+    Exact test by the capacity margin (:func:`capacity_margin` ≥ 0); where ``W`` is rank deficient,
+    by one linear program per wrench.
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+    wrenches : array_like, shape (..., K, 6)
+        External wrenches on the platform (N, N·m about P, Fb).
+    tension_min, tension_max : array_like, shape (m,)
+        Bounds (N).
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+    """
+    margin = capacity_margin(wrench_matrix, wrenches, tension_min, tension_max)
+    ok = margin >= MARGIN_TOLERANCE
+    bad = np.isnan(margin)
+    if np.any(bad):
+        mat = np.asarray(wrench_matrix, dtype=np.float64)
+        wr = np.asarray(wrenches, dtype=np.float64)
+        lead = margin.shape
+        mat_b = np.broadcast_to(mat, (*lead, *mat.shape[-2:]))
+        wr_b = np.broadcast_to(wr, (*lead, *wr.shape[-2:]))
+        for idx in zip(*np.nonzero(bad), strict=True):
+            res = lp_tensions(mat_b[idx], wr_b[idx], tension_min, tension_max)
+            ok[idx] = res.all_feasible
+    return ok
+
+
+def wrench_closure(wrench_matrix: ArrayLike) -> NDArray[np.bool_]:
+    """Whether the cables can balance any wrench with positive tensions (wrench closure).
+
+    True when ``W`` has rank 6 and its columns positively span R⁶: every hyperplane spanned by 5
+    columns has columns strictly on both sides (the cone they generate has no facet).
+
+    Parameters
+    ----------
+    wrench_matrix : array_like, shape (..., 6, m)
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+    """
+    mat = np.asarray(wrench_matrix, dtype=np.float64)
+    mat, _, _, _ = check_problem(mat, np.zeros(6), np.zeros(mat.shape[-1]), np.inf)
+    lead, m = mat.shape[:-2], mat.shape[-1]
+    flat = mat.reshape(-1, 6, m)
+    out = np.empty(flat.shape[0], dtype=bool)
+    zero = np.zeros((1, 1, 6))
+    for s in range(0, flat.shape[0], CHUNK):
+        e = min(s + CHUNK, flat.shape[0])
+        d, _ = _margin_chunk(
+            flat[s:e],
+            np.broadcast_to(zero, (e - s, 1, 6)),
+            np.zeros(m),
+            np.full(m, np.inf),
+            closure=True,
+        )
+        out[s:e] = d[:, 0] > 0.0
+    return out.reshape(lead)
+
+
+# --------------------------------------------------------------------------- interference
+
+
+def _segment_distances(
+    p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatArray
+) -> FloatArray:
+    """Shortest distances between segments [p0, p1] and [q0, q1] (..., 3) → (...)."""
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a = np.einsum("...i,...i->...", d1, d1)
+    e = np.einsum("...i,...i->...", d2, d2)
+    f = np.einsum("...i,...i->...", d2, r)
+    c = np.einsum("...i,...i->...", d1, r)
+    b = np.einsum("...i,...i->...", d1, d2)
+    denom = a * e - b * b
+    s = np.where(
+        denom > 1e-14 * a * e, np.clip((b * f - c * e) / np.where(denom > 0, denom, 1.0), 0, 1), 0.0
+    )
+    t = (b * s + f) / e
+    s = np.where(
+        t < 0.0, np.clip(-c / a, 0.0, 1.0), np.where(t > 1.0, np.clip((b - c) / a, 0.0, 1.0), s)
+    )
+    t = np.clip(t, 0.0, 1.0)
+    gap = r + s[..., None] * d1 - t[..., None] * d2
+    out: FloatArray = np.linalg.norm(gap, axis=-1)
+    return out
+
+
+@cache
+def _cable_pairs(m: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    arr = np.array(list(itertools.combinations(range(m), 2)), dtype=np.intp)
+    return arr[:, 0].copy(), arr[:, 1].copy()
+
+
+def cable_cable_distances(
+    exit_points: ArrayLike, anchor_points: ArrayLike, pose: ArrayLike
+) -> tuple[FloatArray, NDArray[np.intp]]:
+    """Shortest distances between every pair of straight cables.
+
+    Parameters
+    ----------
+    exit_points : array_like, shape (m, 3)
+        ``A_i`` in Fb (m).
+    anchor_points : array_like, shape (m, 3)
+        ``B_i`` in Fp (m).
+    pose : array_like, shape (..., 6)
+        Platform poses (m, rad).
+
+    Returns
+    -------
+    distances : ndarray, shape (..., P)
+        Distance (m) between cables i and j for each pair; ``inf`` for pairs sharing an exit or an
+        anchor point (they touch there by design).
+    pairs : ndarray of int, shape (P, 2)
+        The cable indices (i < j) of each pair.
+    """
+    a = as_float_array(exit_points, "exit_points", (3,))
+    b = as_float_array(anchor_points, "anchor_points", (3,))
+    x = as_float_array(pose, "pose", (6,))
+    geo = inverse_geometry(a, b, x)
+    start = x[..., None, :3] + geo.anchors  # B_i in Fb, (..., m, 3)
+    end = np.broadcast_to(a, start.shape)
+    i, j = _cable_pairs(a.shape[0])
+    dist = _segment_distances(start[..., i, :], end[..., i, :], start[..., j, :], end[..., j, :])
+    shared = (np.linalg.norm(a[i] - a[j], axis=-1) < 1e-9) | (
+        np.linalg.norm(b[i] - b[j], axis=-1) < 1e-9
+    )
+    return np.where(shared, np.inf, dist), np.stack([i, j], axis=1)
+
+
+def cable_platform_interference(
+    exit_points: ArrayLike,
+    anchor_points: ArrayLike,
+    pose: ArrayLike,
+    *,
+    half_extents: ArrayLike,
+    tolerance: float = 1e-6,
+) -> NDArray[np.bool_]:
+    """Whether each cable passes through the platform, modelled as a box.
+
+    The box is centred on P, aligned with Fp, with the given half extents; a cable (the segment
+    ``B_i A_i``) interferes when it enters the box shrunk by ``tolerance`` (so anchors on the
+    surface and cables leaving it are fine).
+
+    Parameters
+    ----------
+    exit_points, anchor_points : array_like, shape (m, 3)
+        ``A_i`` in Fb, ``B_i`` in Fp (m).
+    pose : array_like, shape (..., 6)
+        Platform poses (m, rad).
+    half_extents : array_like, shape (3,), keyword-only
+        Half sizes of the platform box along the Fp axes (m).
+    tolerance : float, keyword-only
+        Shrinking of the box (m).
+
+    Returns
+    -------
+    ndarray of bool, shape (..., m)
+    """
+    a = as_float_array(exit_points, "exit_points", (3,))
+    b = as_float_array(anchor_points, "anchor_points", (3,))
+    x = as_float_array(pose, "pose", (6,))
+    h = as_float_array(half_extents, "half_extents", (3,)) - tolerance
+    rot = rpy_to_matrix(x[..., 3:])
+    a_p = np.einsum("...ji,...mj->...mi", rot, a - x[..., None, :3])  # A_i in Fp, (..., m, 3)
+    d = a_p - b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = (-h - b) / d
+        t2 = (h - b) / d
+    inside_slab = np.abs(b) <= h  # parallel to a slab: inside it or never
+    tmin = np.where(d == 0.0, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
+    tmax = np.where(d == 0.0, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
+    enter = np.maximum(tmin.max(axis=-1), 0.0)
+    leave = np.minimum(tmax.min(axis=-1), 1.0)
+    out: NDArray[np.bool_] = leave > enter
+    return out
+
+
+# --------------------------------------------------------------------------- grids and results
+
+
+@dataclass(frozen=True)
+class PoseGrid:
+    """Box grid of positions of P times a set of orientations.
+
+    Attributes
+    ----------
+    x, y, z : ndarray, shape (nx,), (ny,), (nz,)
+        Grid coordinates of P in Fb (m), increasing and evenly spaced.
+    orientations : ndarray, shape (k, 3)
+        ``[roll, pitch, yaw]`` of each orientation (rad).
+    """
+
+    x: FloatArray
+    y: FloatArray
+    z: FloatArray
+    orientations: FloatArray
+
+    @classmethod
+    def box(
+        cls,
+        *,
+        lower: ArrayLike,
+        upper: ArrayLike,
+        shape: tuple[int, int, int],
+        orientations: ArrayLike = ((0.0, 0.0, 0.0),),
+    ) -> PoseGrid:
+        """Grid from the corners of a box (m, Fb), the number of points per axis (cell centres
+        are not used: the points include both corners) and orientations ``(k, 3)`` (rad)."""
+        lo = as_float_array(lower, "lower", (3,))
+        hi = as_float_array(upper, "upper", (3,))
+        if np.any(hi < lo) or min(shape) < 1:
+            raise StaticsError(
+                f"expected lower ≤ upper and ≥ 1 point per axis, got {lo}, {hi}, {shape}"
+            )
+        axes = [_frozen(np.linspace(lo[k], hi[k], shape[k])) for k in range(3)]
+        rpy = np.atleast_2d(as_float_array(orientations, "orientations", (3,)))
+        return cls(axes[0], axes[1], axes[2], _frozen(rpy))
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """``(nx, ny, nz)``."""
+        return (len(self.x), len(self.y), len(self.z))
+
+    @property
+    def positions(self) -> FloatArray:
+        """Positions of P, shape (nx, ny, nz, 3) (m, Fb)."""
+        return np.stack(np.meshgrid(self.x, self.y, self.z, indexing="ij"), axis=-1)
+
+    @property
+    def cell_volume(self) -> float:
+        """Volume each grid point stands for (m³): the product of the spacings (0 for 1 point)."""
+        return float(
+            np.prod(
+                [np.ptp(v) / (len(v) - 1) if len(v) > 1 else 0.0 for v in (self.x, self.y, self.z)]
+            )
+        )
+
+    def poses(self, orientation: int) -> FloatArray:
+        """Poses of one orientation, shape (nx, ny, nz, 6) (m, rad)."""
+        pos = self.positions
+        rpy = np.broadcast_to(self.orientations[orientation], (*pos.shape[:-1], 3))
+        return np.concatenate([pos, rpy], axis=-1)
+
+
+@dataclass(frozen=True)
+class WorkspaceResult:
+    """A workspace evaluated on a :class:`PoseGrid`.
+
+    Attributes
+    ----------
+    grid : PoseGrid
+    kind : str
+        ``"wrench-feasible"``, ``"static"`` or ``"wrench-closure"``.
+    feasible : ndarray of bool, shape (k, nx, ny, nz)
+        Per orientation: the workspace condition holds (interference not included).
+    margin : ndarray, shape (k, nx, ny, nz)
+        Capacity margin (N, moments divided by the characteristic length); ``nan`` for
+        wrench closure (no margin) and where ``W`` is rank deficient.
+    interference_free : ndarray of bool, shape (k, nx, ny, nz)
+        No cable–cable or cable–platform interference (all True if not checked).
+    """
+
+    grid: PoseGrid
+    kind: str
+    feasible: NDArray[np.bool_]
+    margin: FloatArray
+    interference_free: NDArray[np.bool_]
+
+    @property
+    def inside(self) -> NDArray[np.bool_]:
+        """Positions (nx, ny, nz) inside for every orientation, free of interference."""
+        out: NDArray[np.bool_] = np.all(self.feasible & self.interference_free, axis=0)
+        return out
+
+    @property
+    def volume(self) -> float:
+        """Workspace volume (m³): points inside times the cell volume."""
+        return float(self.inside.sum()) * self.grid.cell_volume
+
+    def summary(self) -> dict[str, Any]:
+        """Plain numbers for reports: volume, counts, bounding box of the workspace."""
+        inside = self.inside
+        pos = self.grid.positions[inside]
+        box = [pos.min(axis=0).tolist(), pos.max(axis=0).tolist()] if len(pos) else None
+        finite = self.margin[np.isfinite(self.margin)]
+        return {
+            "kind": self.kind,
+            "volume": self.volume,
+            "points_inside": int(inside.sum()),
+            "points": int(inside.size),
+            "orientations": len(self.grid.orientations),
+            "grid_shape": list(self.grid.shape),
+            "cell_volume": self.grid.cell_volume,
+            "bounding_box": box,
+            "margin_max": float(finite.max()) if finite.size else None,
+            "interference_points": int((~self.interference_free).any(axis=0).sum()),
+        }
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result to a ``.npz`` file atomically (arrays named as the attributes)."""
+        import io
+
+        buf = io.BytesIO()
+        np.savez_compressed(
+            buf,
+            x=self.grid.x,
+            y=self.grid.y,
+            z=self.grid.z,
+            orientations=self.grid.orientations,
+            kind=np.array(self.kind),
+            feasible=self.feasible,
+            margin=self.margin,
+            interference_free=self.interference_free,
+        )
+        return atomic_write_bytes(path, buf.getvalue())
+
+    @classmethod
+    def load(cls, path: str | Path) -> WorkspaceResult:
+        """Read a result written by :meth:`save`."""
+        with np.load(path) as data:
+            grid = PoseGrid(
+                _frozen(data["x"]),
+                _frozen(data["y"]),
+                _frozen(data["z"]),
+                _frozen(data["orientations"]),
+            )
+            return cls(
+                grid,
+                str(data["kind"]),
+                np.array(data["feasible"]),
+                np.array(data["margin"]),
+                np.array(data["interference_free"]),
+            )
+
+
+def evaluate_workspace(
+    robot: ParallelRobot,
+    grid: PoseGrid,
+    *,
+    kind: WorkspaceKind = "wrench-feasible",
+    wrench_set: WrenchSet | None = None,
+    characteristic_length: float = 1.0,
+    cable_clearance: float | None = None,
+    platform_half_extents: ArrayLike | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> WorkspaceResult:
+    """Evaluate a workspace of a robot on a grid of poses (vectorised, chunked).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    grid : PoseGrid
+    kind : {"wrench-feasible", "static", "wrench-closure"}, keyword-only
+        ``wrench-feasible``: within the robot's tension bounds, for every wrench of ``wrench_set``;
+        ``static``: ``wrench_set`` with ``t ≥ 0`` and no upper bound; ``wrench-closure``: any
+        wrench with positive tensions (``wrench_set`` unused).
+    wrench_set : WrenchSet, keyword-only
+        Required for ``wrench-feasible`` and ``static``.
+    characteristic_length : float, keyword-only
+        ``L`` (m) scaling moments in the capacity margin (see the module docstring).
+    cable_clearance : float, keyword-only, optional
+        Smallest allowed distance between two cables (m); default: not checked.
+    platform_half_extents : array_like, shape (3,), keyword-only, optional
+        Platform box (m, Fp, centred on P) for the cable–platform check; default: not checked.
+    progress : callable, optional
+        Called with the number of poses done after each chunk.
+
+    Returns
+    -------
+    WorkspaceResult
+    """
+    if kind not in ("wrench-feasible", "static", "wrench-closure"):
+        raise StaticsError(f"unknown workspace kind {kind!r}")
+    if kind != "wrench-closure" and wrench_set is None:
+        raise StaticsError(f"the {kind} workspace needs a wrench_set (mass and centre of mass)")
+    m = robot.num_cables
+    if kind == "static":
+        lo, hi = np.zeros(m), np.full(m, np.inf)
+    else:
+        lo, hi = np.asarray(robot.tension_min), np.asarray(robot.tension_max)
+    a, b = robot.exit_points, robot.anchor_points
+    k = len(grid.orientations)
+    nx, ny, nz = grid.shape
+    feasible = np.zeros((k, nx * ny * nz), dtype=bool)
+    margin = np.full((k, nx * ny * nz), np.nan)
+    free = np.ones((k, nx * ny * nz), dtype=bool)
+    for o in range(k):
+        poses = grid.poses(o).reshape(-1, 6)
+        for s in range(0, len(poses), CHUNK):
+            e = min(s + CHUNK, len(poses))
+            x = poses[s:e]
+            mat = inverse_geometry(a, b, x).wrench_matrix
+            if kind == "wrench-closure":
+                feasible[o, s:e] = wrench_closure(mat)
+            else:
+                assert wrench_set is not None
+                wr = wrench_set.vertices(x)
+                ms, ws = _scaled(mat, wr, characteristic_length)
+                d, full = _margin_chunk(ms, ws, lo, hi)
+                dm = np.where(full, d.min(axis=-1), np.nan)
+                margin[o, s:e] = dm
+                ok = dm >= MARGIN_TOLERANCE
+                for j in np.nonzero(~full)[0]:
+                    ok[j] = lp_tensions(mat[j], wr[j], lo, hi).all_feasible
+                feasible[o, s:e] = ok
+            if cable_clearance is not None:
+                dist, _ = cable_cable_distances(a, b, x)
+                free[o, s:e] &= np.all(dist >= cable_clearance, axis=-1)
+            if platform_half_extents is not None:
+                hit = cable_platform_interference(a, b, x, half_extents=platform_half_extents)
+                free[o, s:e] &= ~np.any(hit, axis=-1)
+            if progress is not None:
+                progress(e - s)
+    shape = (k, nx, ny, nz)
+    return WorkspaceResult(
+        grid, kind, feasible.reshape(shape), margin.reshape(shape), free.reshape(shape)
+    )
+
+
+# --------------------------------------------------------------------------- figure
+
+
+def plot_workspace(
+    result: WorkspaceResult,
+    *,
+    path: ArrayLike | None = None,
+    exit_points: ArrayLike | None = None,
+    title: str = "",
+) -> Figure:
+    """Figure of a workspace: a 3-D view of its points and slices through the path.
+
+    Parameters
+    ----------
+    result : WorkspaceResult
+    path : array_like, shape (n, 3), optional
+        Positions of P along a trajectory (m, Fb), drawn over every view.
+    exit_points : array_like, shape (m, 3), optional
+        Exit points (m, Fb), drawn in the 3-D view.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Four panels: 3-D boundary points; slices z = const, y = const and x = const through the
+        path's mean point (the grid's centre without a path), coloured by the capacity margin.
+    """
+    from matplotlib.figure import Figure
+
+    grid = result.grid
+    inside = result.inside
+    pos = grid.positions
+    if np.any(np.isfinite(result.margin)):
+        worst = np.where(result.feasible, result.margin, np.inf).min(axis=0)
+        margin = np.where(np.isfinite(worst), worst, np.nan)
+    else:
+        margin = np.where(inside, 1.0, np.nan)
+    margin = np.where(inside, margin, np.nan)
+    route = None if path is None else as_float_array(path, "path", (3,)).reshape(-1, 3)
+    centre = route.mean(axis=0) if route is not None else pos.reshape(-1, 3).mean(axis=0)
+    ix = int(np.argmin(np.abs(grid.x - centre[0])))
+    iy = int(np.argmin(np.abs(grid.y - centre[1])))
+    iz = int(np.argmin(np.abs(grid.z - centre[2])))
+    fig = Figure(figsize=(13, 10), constrained_layout=True)
+    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
+    # Boundary points: inside with at least one neighbour outside.
+    pad = np.pad(inside, 1, constant_values=False)
+    interior = np.ones_like(inside)
+    for axis in range(3):
+        for shift in (-1, 1):
+            interior &= np.roll(pad, shift, axis=axis)[1:-1, 1:-1, 1:-1]
+    edge = inside & ~interior
+    pts = pos[edge]
+    if len(pts) > 20000:
+        pts = pts[:: len(pts) // 20000 + 1]
+    ax3.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=4, c=pts[:, 2], cmap="viridis", alpha=0.5)
+    ax3.set_box_aspect([max(float(np.ptp(v)), 1e-3) for v in (grid.x, grid.y, grid.z)])
+    if exit_points is not None:
+        ex = as_float_array(exit_points, "exit_points", (3,))
+        ax3.scatter(ex[:, 0], ex[:, 1], ex[:, 2], c="k", marker="^", s=30, label="exit points")
+    if route is not None:
+        ax3.plot(route[:, 0], route[:, 1], route[:, 2], "r-", lw=2, label="trajectory")
+    ax3.set_xlabel("x (m)")
+    ax3.set_ylabel("y (m)")
+    ax3.set_zlabel("z (m)")
+    ax3.set_title(f"{result.kind} workspace, {result.volume:.3f} m³")
+    ax3.legend(loc="upper left", fontsize=8)
+    slices = [
+        ("z", grid.z[iz], margin[:, :, iz].T, grid.x, grid.y, ("x (m)", "y (m)"), (0, 1)),
+        ("y", grid.y[iy], margin[:, iy, :].T, grid.x, grid.z, ("x (m)", "z (m)"), (0, 2)),
+        ("x", grid.x[ix], margin[ix, :, :].T, grid.y, grid.z, ("y (m)", "z (m)"), (1, 2)),
+    ]
+    label = "capacity margin (N)" if np.any(np.isfinite(result.margin)) else "inside"
+    for k, (name, value, img, h, v, labels, dims) in enumerate(slices):
+        ax = fig.add_subplot(2, 2, k + 2)
+        mesh = ax.pcolormesh(h, v, img, shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label)
+        if route is not None:
+            ax.plot(
+                route[:, dims[0]], route[:, dims[1]], "r-", lw=2, label="trajectory (projected)"
+            )
+            ax.legend(loc="upper right", fontsize=8)
+        ax.set_xlabel(labels[0])
+        ax.set_ylabel(labels[1])
+        ax.set_title(f"slice {name} = {value:.3f} m")
+    if title:
+        fig.suptitle(title)
+    return fig
