@@ -515,7 +515,8 @@ class PoseGrid:
     Attributes
     ----------
     x, y, z : ndarray, shape (nx,), (ny,), (nz,)
-        Grid coordinates of P in Fb (m), increasing and evenly spaced.
+        Grid coordinates of P in Fb (m), increasing and evenly spaced (cell centres, see
+        :meth:`box`; one point per axis stands for a cell of zero width).
     orientations : ndarray, shape (k, 3)
         ``[roll, pitch, yaw]`` of each orientation (rad).
     """
@@ -534,15 +535,27 @@ class PoseGrid:
         shape: tuple[int, int, int],
         orientations: ArrayLike = ((0.0, 0.0, 0.0),),
     ) -> PoseGrid:
-        """Grid from the corners of a box (m, Fb), the number of points per axis (cell centres
-        are not used: the points include both corners) and orientations ``(k, 3)`` (rad)."""
+        """Grid of the centres of ``nx × ny × nz`` equal cells of a box.
+
+        Parameters
+        ----------
+        lower, upper : array_like, shape (3,)
+            Corners of the box (m, Fb).
+        shape : tuple of 3 int
+            Cells per axis.
+        orientations : array_like, shape (k, 3)
+            ``[roll, pitch, yaw]`` of each orientation (rad).
+        """
         lo = as_float_array(lower, "lower", (3,))
         hi = as_float_array(upper, "upper", (3,))
-        if np.any(hi < lo) or min(shape) < 1:
+        if np.any(hi <= lo) or min(shape) < 1:
             raise StaticsError(
-                f"expected lower ≤ upper and ≥ 1 point per axis, got {lo}, {hi}, {shape}"
+                f"expected lower < upper and ≥ 1 cell per axis, got {lo}, {hi}, {shape}"
             )
-        axes = [_frozen(np.linspace(lo[k], hi[k], shape[k])) for k in range(3)]
+        axes = [
+            _frozen(lo[k] + (np.arange(shape[k]) + 0.5) * (hi[k] - lo[k]) / shape[k])
+            for k in range(3)
+        ]
         rpy = np.atleast_2d(as_float_array(orientations, "orientations", (3,)))
         return cls(axes[0], axes[1], axes[2], _frozen(rpy))
 
@@ -558,12 +571,9 @@ class PoseGrid:
 
     @property
     def cell_volume(self) -> float:
-        """Volume each grid point stands for (m³): the product of the spacings (0 for 1 point)."""
-        return float(
-            np.prod(
-                [np.ptp(v) / (len(v) - 1) if len(v) > 1 else 0.0 for v in (self.x, self.y, self.z)]
-            )
-        )
+        """Volume of the cell each point stands for (m³): the product of the grid spacings."""
+        steps = [float(v[1] - v[0]) if len(v) > 1 else 0.0 for v in (self.x, self.y, self.z)]
+        return float(np.prod(steps))
 
     def poses(self, orientation: int) -> FloatArray:
         """Poses of one orientation, shape (nx, ny, nz, 6) (m, rad)."""
