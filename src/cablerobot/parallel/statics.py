@@ -159,15 +159,23 @@ def check_problem(
     if mat.ndim < 2 or mat.shape[-2] != 6:
         raise ShapeError(f"Expected `wrench_matrix` to have shape (..., 6, m), got {mat.shape}")
     m = mat.shape[-1]
-    w = as_float_array(wrench, "wrench", (6,))
-    lo = np.broadcast_to(np.asarray(tension_min, dtype=np.float64), (m,))
-    hi = np.broadcast_to(np.asarray(tension_max, dtype=np.float64), (m,))
-    if not np.all(np.isfinite(lo)) or np.any(lo < 0.0):
+    w = np.asarray(wrench, dtype=np.float64)
+    if w.ndim < 1 or w.shape[-1] != 6:
+        raise ShapeError(f"Expected `wrench` to have shape (..., 6), got {w.shape}")
+    lo = np.asarray(tension_min, dtype=np.float64)
+    hi = np.asarray(tension_max, dtype=np.float64)
+    if lo.shape != (m,):
+        lo = np.broadcast_to(lo, (m,))
+    if hi.shape != (m,):
+        hi = np.broadcast_to(hi, (m,))
+    if not (lo.min() >= 0.0 and lo.max() < np.inf):  # also catches nan
         raise StaticsError(f"tension_min must be finite and ≥ 0 N for every cable, got {lo}")
-    if np.any(hi < lo):
+    if not (hi >= lo).all():
         raise StaticsError(f"tension_max must be ≥ tension_min for every cable, got {hi} < {lo}")
     if m < 6:
         raise StaticsError(f"a 6-DoF platform needs at least 6 cables, the wrench matrix has {m}")
+    if mat.ndim == 2 and w.ndim == 1:
+        return mat, w, lo, hi
     lead = np.broadcast_shapes(mat.shape[:-2], w.shape[:-1])
     mat = np.broadcast_to(mat, (*lead, 6, m))
     w = np.broadcast_to(w, (*lead, 6))
@@ -175,8 +183,10 @@ def check_problem(
 
 
 def _bound_tol(lo: FloatArray, hi: FloatArray) -> float:
-    finite = np.concatenate([lo, hi[np.isfinite(hi)]])
-    return BOUND_TOLERANCE * max(1.0, float(np.max(np.abs(finite))))
+    top = float(hi.max())
+    if top == np.inf:
+        top = float(np.where(np.isfinite(hi), hi, 0.0).max())
+    return BOUND_TOLERANCE * max(1.0, top, float(lo.max()))
 
 
 def equilibrium_residual(
@@ -255,7 +265,58 @@ def _finish(
     return TensionDistribution(t, np.asarray(good, dtype=bool), residual, method)
 
 
+def _finish_single(
+    mat: FloatArray,
+    w: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    tensions: FloatArray | None,
+    method: str,
+) -> TensionDistribution:
+    """:func:`_finish` for one pose ``W (6, m)``: polish only if the residual is not negligible."""
+    m = mat.shape[1]
+    if tensions is not None:
+        t = tensions
+        err = mat @ t + w
+        res = float(np.sqrt(err @ err))
+        if res > 1e-10:
+            t = t - mat.T @ np.linalg.solve(mat @ mat.T, err)
+            err = mat @ t + w
+            res = float(np.sqrt(err @ err))
+        tol = _bound_tol(lo, hi)
+        if res <= EQUILIBRIUM_TOLERANCE and (t >= lo - tol).all() and (t <= hi + tol).all():
+            return TensionDistribution(t, np.array(True), np.array(res), method)
+    return TensionDistribution(np.full(m, np.nan), np.array(False), np.array(np.nan), method)
+
+
 # --------------------------------------------------------------------------- closed form (Pott)
+
+
+def _closed_form_single(
+    mat: FloatArray, w: FloatArray, lo: FloatArray, hi: FloatArray
+) -> FloatArray | None:
+    """Pott's iteration for one pose; the tensions or None."""
+    m = mat.shape[1]
+    tol = _bound_tol(lo, hi)
+    base = 0.5 * (lo + hi)
+    free = np.ones(m, dtype=bool)
+    for _ in range(m - 5):
+        wf = mat[:, free]
+        try:
+            y = np.linalg.solve(wf @ wf.T, -w - mat @ base)
+        except np.linalg.LinAlgError:
+            return None
+        t = base.copy()
+        t[free] += wf.T @ y
+        viol = np.where(free, np.maximum(lo - t, t - hi), -np.inf)
+        k = int(viol.argmax())
+        if viol[k] <= tol:
+            return t
+        if free.sum() <= 6:
+            return None
+        base[k] = lo[k] if t[k] < lo[k] else hi[k]
+        free[k] = False
+    return None
 
 
 def closed_form_tensions(
@@ -292,8 +353,10 @@ def closed_form_tensions(
         If a maximum tension is infinite (the method needs the middle of the bounds).
     """
     mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
-    if not np.all(np.isfinite(hi)):
+    if not hi.max() < np.inf:
         raise StaticsError("the closed-form method needs a finite tension_max for every cable")
+    if mat.ndim == 2:
+        return _finish_single(mat, w, lo, hi, _closed_form_single(mat, w, lo, hi), "closed-form")
     lead, m = mat.shape[:-2], mat.shape[-1]
     W = mat.reshape(-1, 6, m)
     wf = w.reshape(-1, 6)
@@ -458,6 +521,54 @@ def _polygon_point(
     return nearest, has
 
 
+def _polygon_single(
+    mat: FloatArray, w: FloatArray, lo: FloatArray, hi: FloatArray, point: PolygonPoint
+) -> FloatArray | None:
+    """Feasible-polygon method for one pose ``W (6, 8)``; the tensions or None."""
+    u, s, vt = np.linalg.svd(mat)
+    if s[-1] <= RANK_TOLERANCE * s[0]:
+        return None
+    tp: FloatArray = -(vt[:6].T / s) @ (u.T @ w)
+    basis = vt[6:].T  # (8, 2), orthonormal, orthogonal to tp
+    tol = _bound_tol(lo, hi)
+    a = np.concatenate([basis, -basis])
+    b = np.concatenate([lo - tp, tp - hi])
+    if point == "min-norm" and (b <= tol).all():
+        return tp
+    p, q = _line_pairs(8)
+    ap, aq, bp, bq = a[p], a[q], b[p], b[q]
+    det = ap[:, 0] * aq[:, 1] - ap[:, 1] * aq[:, 0]
+    keep = np.abs(det) > 1e-12
+    det, ap, aq, bp, bq = det[keep], ap[keep], aq[keep], bp[keep], bq[keep]
+    lam = np.stack(
+        [(bp * aq[:, 1] - bq * ap[:, 1]) / det, (ap[:, 0] * bq - aq[:, 0] * bp) / det], axis=1
+    )
+    v = lam[((lam @ a.T - b) >= -tol).all(axis=1)]
+    if len(v) == 0:
+        return None
+    mean = v.mean(axis=0)
+    v = v[np.argsort(np.arctan2(v[:, 1] - mean[1], v[:, 0] - mean[0]))]
+    nxt = np.roll(v, -1, axis=0)
+    if point == "centroid":
+        cross = v[:, 0] * nxt[:, 1] - nxt[:, 0] * v[:, 1]
+        area = 0.5 * cross.sum()
+        scale = max(float(np.abs(v - mean).max()), 1.0)
+        if abs(area) <= 1e-9 * scale**2:
+            best = mean
+        else:
+            best = np.array(
+                [((v[:, 0] + nxt[:, 0]) * cross).sum(), ((v[:, 1] + nxt[:, 1]) * cross).sum()]
+            ) / (6.0 * area)
+    else:
+        d = nxt - v
+        dd = np.einsum("pr,pr->p", d, d)
+        tau = np.clip(-np.einsum("pr,pr->p", v, d) / np.where(dd > 0.0, dd, 1.0), 0.0, 1.0)
+        close = v + tau[:, None] * d
+        best = close[np.argmin(np.einsum("pr,pr->p", close, close))]
+    out: FloatArray = tp + basis @ best
+    return out
+
+
 def polygon_tensions(
     wrench_matrix: ArrayLike,
     wrench: ArrayLike,
@@ -497,8 +608,10 @@ def polygon_tensions(
         raise StaticsError(
             f"the polygon method needs two degrees of redundancy (8 cables), got {m} cables"
         )
-    if not np.all(np.isfinite(hi)):
+    if not hi.max() < np.inf:
         raise StaticsError("the polygon method needs a finite tension_max for every cable")
+    if mat.ndim == 2:
+        return _finish_single(mat, w, lo, hi, _polygon_single(mat, w, lo, hi, point), "polygon")
     W = mat.reshape(-1, 6, m)
     wf = w.reshape(-1, 6)
     ns = null_space(W, wf)
@@ -545,6 +658,9 @@ def lp_tensions(
     :func:`qp_tensions`; method ``"lp"``.
     """
     mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
+    if mat.ndim == 2:
+        ok1, t1 = _lp_single(mat, w, lo, hi)
+        return _finish_single(mat, w, lo, hi, t1 if ok1 else None, "lp")
     lead, m = mat.shape[:-2], mat.shape[-1]
     W = mat.reshape(-1, 6, m)
     wf = w.reshape(-1, 6)
@@ -565,12 +681,17 @@ def _qp_single(
     import quadprog  # type: ignore[import-not-found]
 
     m = mat.shape[1]
-    upper = np.isfinite(hi)
-    constraints = np.hstack([mat.T, np.eye(m), -np.eye(m)[:, upper]])
-    rhs = np.concatenate([-w, lo, -hi[upper]])
+    eye = np.eye(m)
+    if hi.max() < np.inf:
+        constraints = np.hstack([mat.T, eye, -eye])
+        rhs = np.concatenate([-w, lo, -hi])
+    else:
+        upper = np.isfinite(hi)
+        constraints = np.hstack([mat.T, eye, -eye[:, upper]])
+        rhs = np.concatenate([-w, lo, -hi[upper]])
     linear = np.zeros(m) if reference is None else reference
     try:
-        x = quadprog.solve_qp(np.eye(m), linear, constraints, rhs, 6)[0]
+        x = quadprog.solve_qp(eye, linear, constraints, rhs, 6)[0]
     except ValueError:
         # "constraints are inconsistent" — also raised for a rank-deficient W; let the LP decide.
         return _lp_single(mat, w, lo, hi)
@@ -610,6 +731,9 @@ def qp_tensions(
     mat, w, lo, hi = check_problem(wrench_matrix, wrench, tension_min, tension_max)
     lead, m = mat.shape[:-2], mat.shape[-1]
     ref = None if reference is None else as_float_array(reference, "reference", (m,))
+    if mat.ndim == 2:
+        ok1, t1 = _qp_single(mat, w, lo, hi, ref)
+        return _finish_single(mat, w, lo, hi, t1 if ok1 else None, "qp")
     W = mat.reshape(-1, 6, m)
     wf = w.reshape(-1, 6)
     t = np.full((W.shape[0], m), np.nan)

@@ -68,7 +68,7 @@ if TYPE_CHECKING:
     from cablerobot.parallel.robot import ParallelRobot
 
 #: Poses evaluated at once (keeps the working set in cache).
-CHUNK = 4096
+CHUNK = 2048
 #: Capacity margin (N) above which a pose counts as feasible: a small negative slack for round-off.
 MARGIN_TOLERANCE = -1e-7
 
@@ -238,9 +238,13 @@ def _margin_chunk(
     v6 = np.swapaxes(vt[:, :6, :], 1, 2)  # (n, m, 6)
     basis = np.swapaxes(vt[:, 6:, :], 1, 2)  # (n, m, r)
     z = _facet_z(basis, sets)  # (n, F, r+1)
-    nvec = np.einsum("nfk,nfkj->nfj", z, v6[:, sets, :]) * inv_s[:, None, :]
-    norm = np.linalg.norm(nvec, axis=-1)  # (n, F)
-    degenerate = np.linalg.norm(z, axis=-1) < 1e-9
+    # n = W⁺ᵀ z: its coordinates in the left singular basis are S⁻¹ V₆ᵀ z (sum over R).
+    nvec = z[..., 0, None] * v6[:, sets[:, 0], :]
+    for k in range(1, sets.shape[1]):
+        nvec += z[..., k, None] * v6[:, sets[:, k], :]
+    nvec *= inv_s[:, None, :]
+    norm = np.sqrt(np.einsum("nfj,nfj->nf", nvec, nvec))  # (n, F)
+    degenerate = np.einsum("nfk,nfk->nf", z, z) < 1e-18
     if closure:
         tol = 1e-9 * np.linalg.norm(z, axis=-1, keepdims=True)
         both = np.any(z > tol, axis=-1) & np.any(z < -tol, axis=-1)
@@ -254,7 +258,9 @@ def _margin_chunk(
     # Particular solutions t_p = W⁺ w_req = −W⁺ w for every wrench vertex: (n, K, m).
     uw = np.einsum("nji,nkj->nki", u, wrenches) * inv_s[:, None, :]
     tp = -np.einsum("nmi,nki->nkm", v6, uw)
-    dreq = np.einsum("nfr,nkfr->nkf", z, tp[:, :, sets])  # (n, K, F)
+    dreq = z[:, None, :, 0] * tp[:, :, sets[:, 0]]  # n · w_req = z · t_p, (n, K, F)
+    for k in range(1, sets.shape[1]):
+        dreq += z[:, None, :, k] * tp[:, :, sets[:, k]]
     safe = np.where(degenerate, 1.0, norm)[:, None, :]
     d_plus = (h_plus[:, None, :] - dreq) / safe
     d_minus = (h_minus[:, None, :] + dreq) / safe
