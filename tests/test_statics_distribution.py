@@ -207,3 +207,24 @@ def test_errors(caroca):
     # Unbounded maxima: the QP, the LP and the margin still work.
     assert st.qp_tensions(mat, w, 0.0, np.inf).all_feasible
     assert st.lp_tensions(mat, w, 0.0, np.inf).all_feasible
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_single_pose_calls_match_the_batch(name, rng):
+    """One pose per call takes a separate fast path; it must give the batch's answers."""
+    robot = ROBOTS[name]
+    mat, wrench, lo, hi = random_problems(robot, rng, 40)
+    methods = ["qp", "closed-form", "lp"] + (["polygon"] if robot.num_cables == 8 else [])
+    for method in methods:
+        batch = st.distribute_tensions(mat, wrench, lo, hi, method=method)
+        for k in range(len(mat)):
+            one = st.distribute_tensions(mat[k], wrench[k], lo, hi, method=method)
+            assert one.tensions.shape == (robot.num_cables,)
+            assert bool(one.feasible) == batch.feasible[k], (method, k)
+            if method != "lp":  # the LP may return another vertex of the same set
+                np.testing.assert_allclose(one.tensions, batch.tensions[k], atol=1e-6)
+    if robot.num_cables == 8:
+        for k in range(len(mat)):
+            one = st.polygon_tensions(mat[k], wrench[k], lo, hi, point="min-norm")
+            qp = st.qp_tensions(mat[k], wrench[k], lo, hi)
+            np.testing.assert_allclose(one.tensions, qp.tensions, atol=1e-6)

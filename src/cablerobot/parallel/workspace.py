@@ -400,24 +400,30 @@ def wrench_closure(wrench_matrix: ArrayLike) -> NDArray[np.bool_]:
 def _segment_distances(
     p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatArray
 ) -> FloatArray:
-    """Shortest distances between segments [p0, p1] and [q0, q1] (..., 3) → (...)."""
-    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
-    a = np.einsum("...i,...i->...", d1, d1)
-    e = np.einsum("...i,...i->...", d2, d2)
-    f = np.einsum("...i,...i->...", d2, r)
-    c = np.einsum("...i,...i->...", d1, r)
-    b = np.einsum("...i,...i->...", d1, d2)
+    """Shortest distances between segments [p0, p1] and [q0, q1] (..., 3) → (...).
+
+    Closest points by clamping the parameters of the two lines (Ericson, *Real-time collision
+    detection*, 2005, §5.1.9), component-wise for speed.
+    """
+    d1 = [p1[..., k] - p0[..., k] for k in range(3)]
+    d2 = [q1[..., k] - q0[..., k] for k in range(3)]
+    r = [p0[..., k] - q0[..., k] for k in range(3)]
+
+    def dot(u: list[FloatArray], v: list[FloatArray]) -> FloatArray:
+        out: FloatArray = u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+        return out
+
+    a, e, f, c, b = dot(d1, d1), dot(d2, d2), dot(d2, r), dot(d1, r), dot(d1, d2)
     denom = a * e - b * b
-    s = np.where(
-        denom > 1e-14 * a * e, np.clip((b * f - c * e) / np.where(denom > 0, denom, 1.0), 0, 1), 0.0
-    )
+    general = denom > 1e-14 * a * e
+    s = np.where(general, np.clip((b * f - c * e) / np.where(general, denom, 1.0), 0.0, 1.0), 0.0)
     t = (b * s + f) / e
     s = np.where(
         t < 0.0, np.clip(-c / a, 0.0, 1.0), np.where(t > 1.0, np.clip((b - c) / a, 0.0, 1.0), s)
     )
     t = np.clip(t, 0.0, 1.0)
-    gap = r + s[..., None] * d1 - t[..., None] * d2
-    out: FloatArray = np.linalg.norm(gap, axis=-1)
+    gap = [r[k] + s * d1[k] - t * d2[k] for k in range(3)]
+    out: FloatArray = np.sqrt(dot(gap, gap))
     return out
 
 
