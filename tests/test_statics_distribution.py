@@ -228,3 +228,40 @@ def test_single_pose_calls_match_the_batch(name, rng):
             one = st.polygon_tensions(mat[k], wrench[k], lo, hi, point="min-norm")
             qp = st.qp_tensions(mat[k], wrench[k], lo, hi)
             np.testing.assert_allclose(one.tensions, qp.tensions, atol=1e-6)
+
+
+def test_qp_reference_tensions(caroca, rng):
+    """With a reference, the QP returns the feasible tensions closest to it: a feasible reference
+    comes back unchanged, and any other reference gives a point no farther than the LP's."""
+    pose = caroca.home_pose + np.array([0.2, 0.5, -0.2, 0.05, 0.0, -0.05])
+    mat = caroca.wrench_matrix(pose)
+    lo, hi = np.full(8, 100.0), np.full(8, 4000.0)
+    t0 = rng.uniform(500.0, 3000.0, 8)
+    w = -mat @ t0
+    np.testing.assert_allclose(st.qp_tensions(mat, w, lo, hi, reference=t0).tensions, t0, atol=1e-8)
+    ref = rng.uniform(0.0, 5000.0, 8)
+    got = st.qp_tensions(mat, w, lo, hi, reference=ref).tensions
+    for other in (
+        t0,
+        st.lp_tensions(mat, w, lo, hi).tensions,
+        st.qp_tensions(mat, w, lo, hi).tensions,
+    ):
+        assert np.linalg.norm(got - ref) <= np.linalg.norm(other - ref) + 1e-6
+
+
+def test_rank_deficient_wrench_matrix(caroca):
+    """All anchors at P (a point-mass platform): W has rank 3. Pure forces can still be balanced;
+    the complete methods say so (the QP through its LP fallback), moments cannot."""
+    from cablerobot.parallel.geometry import wrench_matrix
+
+    pose = np.array([0.1, -0.3, 1.2, 0.0, 0.0, 0.0])
+    mat = wrench_matrix(caroca.exit_points, np.zeros((8, 3)), pose)
+    assert np.linalg.matrix_rank(mat) == 3
+    force = np.array([0.0, 0.0, -3000.0, 0.0, 0.0, 0.0])
+    for method in ("qp", "lp"):
+        result = st.distribute_tensions(mat, force, 0.0, 9200.0, method=method)
+        assert result.all_feasible, method
+        assert result.residual < EQ_TOL
+    assert not st.polygon_tensions(mat, force, 0.0, 9200.0).all_feasible  # needs rank 6
+    torque = force + np.array([0.0, 0.0, 0.0, 10.0, 0.0, 0.0])
+    assert not st.qp_tensions(mat, torque, 0.0, 9200.0).all_feasible

@@ -188,8 +188,13 @@ def test_wrench_feasible_workspace_matches_per_pose_qp(name, rng):
             orientations=[[0, 0, 0], [0.05, -0.05, 0.1]],
         )
     mass = 3 * robot.platform.mass if name == "caroca" else robot.platform.mass
+    gust = 0.05 * mass * 9.81  # extra horizontal forces, ± 5 % of the weight along x
     wset = ws.WrenchSet.payload(
-        mass=mass, mass_max=1.3 * mass, center_of_mass=[0, 0, -0.1], com_range=[0.05, 0.05, 0]
+        mass=mass,
+        mass_max=1.3 * mass,
+        center_of_mass=[0, 0, -0.1],
+        com_range=[0.05, 0.05, 0],
+        extra_wrenches=[[gust, 0, 0, 0, 0, 0], [-gust, 0, 0, 0, 0, 0]],
     )
     result = ws.evaluate_workspace(robot, grid, wrench_set=wset)
     for o in range(2):
@@ -306,3 +311,15 @@ def test_caroca_path_inside_workspace(caroca):
     ]
     assert result.inside[near[0], near[1], near[2]].all()
     assert ws.wrench_feasible(caroca.wrench_matrix(poses), wset.vertices(poses), 0.0, 9200.0).all()
+
+
+def test_rank_deficient_poses_fall_back_to_lp(caroca):
+    from cablerobot.parallel.geometry import wrench_matrix
+
+    pose = np.array([0.1, -0.3, 1.2, 0.0, 0.0, 0.0])
+    mat = wrench_matrix(caroca.exit_points, np.zeros((8, 3)), pose)
+    force = np.array([[0.0, 0.0, -3000.0, 0.0, 0.0, 0.0]])
+    assert np.isnan(ws.capacity_margin(mat, force, 0.0, 9200.0))
+    assert ws.wrench_feasible(mat, force, 0.0, 9200.0)
+    assert not ws.wrench_feasible(mat, force + np.array([0, 0, 0, 10.0, 0, 0]), 0.0, 9200.0)
+    assert not ws.wrench_closure(mat)

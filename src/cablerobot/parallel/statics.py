@@ -280,7 +280,10 @@ def _finish_single(
         err = mat @ t + w
         res = float(np.sqrt(err @ err))
         if res > 1e-10:
-            t = t - mat.T @ np.linalg.solve(mat @ mat.T, err)
+            try:
+                t = t - mat.T @ np.linalg.solve(mat @ mat.T, err)
+            except np.linalg.LinAlgError:  # rank-deficient W: the minimum-norm correction W⁺ err
+                t = t - np.linalg.lstsq(mat, err, rcond=None)[0]
             err = mat @ t + w
             res = float(np.sqrt(err @ err))
         tol = _bound_tol(lo, hi)

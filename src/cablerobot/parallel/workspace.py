@@ -347,18 +347,25 @@ def wrench_feasible(
     ndarray of bool, shape (...)
     """
     margin = capacity_margin(wrench_matrix, wrenches, tension_min, tension_max)
-    ok = margin >= MARGIN_TOLERANCE
-    bad = np.isnan(margin)
-    if np.any(bad):
+    lead = margin.shape
+    ok = (margin >= MARGIN_TOLERANCE).reshape(-1)
+    bad = np.nonzero(np.isnan(margin).reshape(-1))[0]
+    if len(bad):
         mat = np.asarray(wrench_matrix, dtype=np.float64)
         wr = np.asarray(wrenches, dtype=np.float64)
-        lead = margin.shape
-        mat_b = np.broadcast_to(mat, (*lead, *mat.shape[-2:]))
-        wr_b = np.broadcast_to(wr, (*lead, *wr.shape[-2:]))
-        for idx in zip(*np.nonzero(bad), strict=True):
-            res = lp_tensions(mat_b[idx], wr_b[idx], tension_min, tension_max)
-            ok[idx] = res.all_feasible
-    return ok
+        mat_b = np.broadcast_to(mat, (*lead, *mat.shape[-2:])).reshape(-1, *mat.shape[-2:])
+        wr_b = np.broadcast_to(wr, (*lead, *wr.shape[-2:])).reshape(-1, *wr.shape[-2:])
+        for j in bad:
+            ok[j] = all(_lp_feasible(mat_b[j], v, tension_min, tension_max) for v in wr_b[j])
+    out: NDArray[np.bool_] = ok.reshape(lead)
+    return out
+
+
+def _lp_feasible(
+    mat: FloatArray, wrench: FloatArray, tension_min: ArrayLike, tension_max: ArrayLike
+) -> bool:
+    """One LP (:func:`~cablerobot.parallel.statics.lp_tensions`) for one pose and one wrench."""
+    return lp_tensions(mat, wrench, tension_min, tension_max).all_feasible
 
 
 def wrench_closure(wrench_matrix: ArrayLike) -> NDArray[np.bool_]:
@@ -753,7 +760,7 @@ def evaluate_workspace(
                 margin[o, s:e] = dm
                 ok = dm >= MARGIN_TOLERANCE
                 for j in np.nonzero(~full)[0]:
-                    ok[j] = lp_tensions(mat[j], wr[j], lo, hi).all_feasible
+                    ok[j] = all(_lp_feasible(mat[j], v, lo, hi) for v in wr[j])
                 feasible[o, s:e] = ok
             if cable_clearance is not None:
                 dist, _ = cable_cable_distances(a, b, x)
