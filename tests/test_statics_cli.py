@@ -68,6 +68,8 @@ def test_statics_degrees_and_text_output():
     text = run("statics", "caroca", "--pose", 0, 0, 1.3, 0, 0, 0, "--mass", 400)
     assert text.exit_code == 0
     assert "equilibrium residual" in text.output and "tension (N)" in text.output
+    text = run("statics", "caroca", "--pose", 1.5, 3.0, 3.0, 0, 0, 0, "--mass", 900)
+    assert text.exit_code == 0 and "infeasible: no tensions within the bounds" in text.output
 
 
 def test_statics_errors(tmp_path):

@@ -95,7 +95,12 @@ def statics(
         return
     click.echo(f"{r.name}: pose {np.array2string(x, precision=6)} (m, rad), mass {mass:g} kg")
     if not feasible:
-        click.echo(f"infeasible: no tensions within the bounds found ({method})")
+        if method == "closed-form":
+            click.echo(
+                "infeasible for Pott's closed form, which can miss solutions: try --method qp"
+            )
+        else:
+            click.echo(f"infeasible: no tensions within the bounds balance the weight ({method})")
         return
     click.echo(f"{'cable':>6} {'tension (N)':>12} {'bounds (N)':>20}")
     for c, t in zip(r.cables, result.tensions, strict=True):
