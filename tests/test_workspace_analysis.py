@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
 from scipy.optimize import linprog
@@ -12,6 +10,7 @@ from cablerobot.parallel import statics as st
 from cablerobot.parallel import workspace as ws
 from cablerobot.parallel.geometry import gravity_wrench
 from cablerobot.spatial import rpy_to_matrix
+from cablerobot.trajectory import load_trajectory
 
 from .conftest import make_robot, robot_geometries
 
@@ -27,16 +26,11 @@ CLOSURE_ROBOT = make_robot(
     [0, 0, 0, 0, 0, 0],
 )
 
+
 #: Waypoints A–E of the study's test path (Picard 2018; REFERENCE §3), positions of P (m).
-CAROCA_PATH = np.array(
-    [[-0.3, -1.4, 0.8], [-0.3, -1.4, 1.0], [0.0, 0.0, 1.3], [0.3, 1.4, 1.0], [0.3, 1.4, 0.8]]
-)
-
-
-def sample_path(points, per_segment):
-    seg = [np.linspace(a, b, per_segment) for a, b in itertools.pairwise(points)]
-    pos = np.vstack(seg)
-    return np.hstack([pos, np.zeros_like(pos)])
+def caroca_test_poses(count):
+    """Poses along the study's test trajectory A→E (the first 30 s of ``caroca-test``)."""
+    return load_trajectory("caroca-test").sample(np.linspace(0.0, 30.0, count)).pose
 
 
 def test_margin_of_a_box_is_the_distance_to_its_faces(rng):
@@ -272,7 +266,7 @@ def test_cable_platform_interference_box():
 
 
 def test_caroca_path_tension_band_reference_section3(caroca):
-    """REFERENCE §3: with CAROCA's geometry, the test path A–E (here the waypoint polyline),
+    """REFERENCE §3: with CAROCA's geometry, the test path A–E (the ``caroca-test`` trajectory),
     615 kg and the centre of mass 0.2 m below P, tensions between about 750 N and 2250 N are
     admissible at every point of the path (366 kg: 440–1330 N).
 
@@ -281,7 +275,7 @@ def test_caroca_path_tension_band_reference_section3(caroca):
     floor 1 % below 750 N). The minimum-norm tensions along the path span 695–1959 N (615 kg) and
     414–1166 N (366 kg).
     """
-    poses = sample_path(CAROCA_PATH, 80)
+    poses = caroca_test_poses(400)
     mat = caroca.wrench_matrix(poses)
     for mass, band in ((615.0, (750.0, 2250.0)), (366.0, (440.0, 1330.0))):
         w = caroca.gravity_wrench(poses, mass, [0.0, 0.0, -0.2])
@@ -304,7 +298,7 @@ def test_caroca_path_inside_workspace(caroca):
     grid = ws.PoseGrid.box(lower=[-1.6, -3.1, 0.0], upper=[1.6, 3.1, 3.2], shape=(16, 31, 16))
     wset = ws.WrenchSet.payload(mass=615.0, center_of_mass=[0, 0, -0.2])
     result = ws.evaluate_workspace(caroca, grid, wrench_set=wset)
-    poses = sample_path(CAROCA_PATH, 20)
+    poses = caroca_test_poses(100)
     near = [
         np.abs(v[None] - poses[:, k, None]).argmin(1)
         for k, v in enumerate((grid.x, grid.y, grid.z))

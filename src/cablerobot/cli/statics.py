@@ -27,19 +27,7 @@ from cablerobot.parallel.workspace import (
     evaluate_workspace,
     plot_workspace,
 )
-
-#: Waypoints A–E of the study's test trajectory (Picard 2018, REFERENCE §3), positions of P in Fb
-#: (m): A→B 200 mm up, B→C +300 mm z, +300 mm x, +1400 mm y, C→D −300 mm z, +300 mm x, +1400 mm y,
-#: D→E 200 mm down. Drawn as a polyline over the CAROCA workspace when no ``--waypoint`` is given.
-CAROCA_TEST_WAYPOINTS = np.array(
-    [
-        [-0.3, -1.4, 0.8],
-        [-0.3, -1.4, 1.0],
-        [0.0, 0.0, 1.3],
-        [0.3, 1.4, 1.0],
-        [0.3, 1.4, 0.8],
-    ]
-)
+from cablerobot.trajectory import load_trajectory
 
 
 @click.command()
@@ -208,8 +196,14 @@ def statics(
     type=float,
     multiple=True,
     metavar="X Y Z",
-    help="A point of the path drawn over the figure (m); repeat; default for caroca the "
-    "study's test path A–E.",
+    help="A point of a polyline drawn over the figure (m); repeat.",
+)
+@click.option(
+    "--trajectory",
+    default=None,
+    metavar="NAME|FILE",
+    help="Trajectory preset or file whose path is drawn over the figure and checked; default "
+    "for caroca: the study's caroca-test.",
 )
 @click.option("--out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 @json_option
@@ -230,6 +224,7 @@ def workspace(
     platform_box: tuple[float, float, float] | None,
     characteristic_length: float,
     waypoint: tuple[tuple[float, float, float], ...],
+    trajectory: str | None,
     out: str,
     as_json: bool,
 ) -> None:
@@ -257,12 +252,16 @@ def workspace(
     if degrees:
         rpy = np.radians(rpy)
     grid = PoseGrid.box(lower=lo, upper=hi, shape=grid_shape, orientations=rpy)
+    path: np.ndarray | None = None
     if waypoint:
-        path = np.array(waypoint)
-    elif r.source == "preset:caroca":
-        path = CAROCA_TEST_WAYPOINTS
-    else:
-        path = None
+        path = (
+            np.vstack([np.linspace(p, q, 50) for p, q in itertools.pairwise(np.array(waypoint))])
+            if len(waypoint) > 1
+            else np.array(waypoint)
+        )
+    elif trajectory is not None or r.source == "preset:caroca":
+        traj = load_trajectory(trajectory or "caroca-test")
+        path = traj.sample(np.linspace(0.0, traj.duration, 600)).pose[:, :3]
     total = int(np.prod(grid_shape)) * len(rpy)
     with click.progressbar(length=total, label="workspace", file=sys.stderr, show_eta=True) as bar:
         result = evaluate_workspace(
@@ -311,10 +310,9 @@ def workspace(
     )
 
 
-def _path_inside(result: WorkspaceResult, path: np.ndarray) -> bool:
-    """Whether the grid point nearest to every sample of the polyline ``(n, 3)`` is inside."""
+def _path_inside(result: WorkspaceResult, pts: np.ndarray) -> bool:
+    """Whether the grid point nearest to every point of the path ``(n, 3)`` is inside."""
     g = result.grid
-    pts = np.vstack([np.linspace(a, b, 50) for a, b in itertools.pairwise(path)])
     near = [
         np.abs(v[None, :] - pts[:, k, None]).argmin(axis=1) for k, v in enumerate((g.x, g.y, g.z))
     ]
