@@ -1,0 +1,15 @@
+"""Cable-driven continuum robots (REFERENCE §4, Bousbia et al. 2022).
+
+* :mod:`~cablerobot.continuum.kinematics` — constant-curvature forward and inverse kinematics and
+  the arc ↔ cable-length mappings (continuous and discrete-disk routing), vectorised.
+* :mod:`~cablerobot.continuum.friction` — per-unit statics with capstan friction at the disk holes,
+  pulling / releasing / sticking (hysteresis).
+* :mod:`~cablerobot.continuum.cosserat` — Cosserat-rod statics with tendon loads (Rucker & Webster
+  2011), solved by shooting; the higher-fidelity reference.
+* :mod:`~cablerobot.continuum.robot` and :mod:`~cablerobot.continuum.schema` — the robot object and
+  its robot-file schema (``kind: continuum``).
+"""
+
+from cablerobot.continuum.robot import ContinuumCable, ContinuumRobot, Disks, Rod, Section
+
+__all__ = ["ContinuumCable", "ContinuumRobot", "Disks", "Rod", "Section"]

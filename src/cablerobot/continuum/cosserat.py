@@ -1,0 +1,345 @@
+"""Cosserat-rod statics of a tendon-driven continuum robot (Rucker & Webster 2011), by shooting.
+
+The higher-fidelity reference for the constant-curvature and per-unit models: the backbone is a
+Cosserat rod (bending, torsion, shear and extension), the cables are frictionless tendons routed
+parallel to it at fixed positions ``r_i = d_i [cos β_i, sin β_i, 0]`` in the cross-section, each
+ending on the last disk of its section (continuous routing: the disks are not modelled, the tendon
+follows the offset curve). No gravity (as in the study).
+
+State along the arc length σ, body-frame strains ``v`` (shear/extension, 1 at rest on z) and ``u``
+(curvature/torsion):
+
+* ``p' = R v``, ``R' = R û``;
+* ``[[K_se + A, G], [B, K_bt + H]] [v'; u'] = [d; c]`` with, for every tendon i along σ
+  (``p_i^b = û r_i + v``, tension τ_i): ``A_i = −τ_i (p̂_i^b)² / |p_i^b|³``, ``B_i = r̂_i A_i``,
+  ``G = −Σ A_i r̂_i``, ``H = −Σ B_i r̂_i``, ``a = Σ A_i (û p_i^b)``, ``b = Σ r̂_i A_i (û p_i^b)``,
+  ``c = −û K_bt u − v̂ K_se (v − v*) − b``, ``d = −û K_se (v − v*) − a``
+  (Rucker & Webster 2011, eq. 13–16, with straight routing and no distributed load);
+* ``K_se = diag(GA, GA, EA)``, ``K_bt = diag(EI, EI, GJ)``, ``v* = [0, 0, 1]``.
+
+Boundary conditions: ``p(0) = 0``, ``R(0) = I``; at the tip
+``K_se (v − v*) = Rᵀ F − Σ τ_i p_i^b / |p_i^b|`` and ``K_bt u = Rᵀ L − Σ τ_i r̂_i p_i^b / |p_i^b|``
+(F, L the external tip force and moment in the base frame); where a tendon ends inside the robot
+the strains jump by ``K_se⁻¹ τ p^b/|p^b|`` and ``K_bt⁻¹ τ r̂ p^b/|p^b|``.
+
+Shooting: the unknowns are ``v(0), u(0)``; the tip residual (made dimensionless by the
+stiffnesses and the length) is driven to zero by ``scipy.optimize.root`` (MINPACK's hybrid
+method) with a Jacobian from forward differences. The integration is a fixed-step classical
+Runge–Kutta scheme over a batch of shots (the 7 shots of one Jacobian together), compiled with
+numba (:mod:`~cablerobot.continuum._rod_kernel`). The default starting point is the frictionless constant-curvature solution.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import root
+
+from cablerobot.continuum import _rod_kernel
+from cablerobot.errors import ConvergenceError
+from cablerobot.spatial import FloatArray, as_float_array
+
+if TYPE_CHECKING:
+    from cablerobot.continuum.robot import ContinuumRobot
+
+#: Default tolerance of the shooting residual (dimensionless strain units).
+TOLERANCE = 1e-10
+
+
+@dataclass(frozen=True)
+class TendonRod:
+    """A tendon-driven Cosserat rod: stiffnesses, sections and tendon routing.
+
+    Attributes
+    ----------
+    section_lengths : ndarray, shape (S,)
+        Length of each section, base to tip (m).
+    bending_stiffness, torsional_stiffness : float
+        EI and GJ (N·m²).
+    shear_stiffness, axial_stiffness : float
+        GA and EA (N).
+    tendon_offsets : ndarray, shape (m, 3)
+        ``r_i`` in the cross-section frame (m), z component 0.
+    tendon_end_section : tuple of int
+        0-based section on whose distal end each tendon is attached.
+    """
+
+    section_lengths: FloatArray
+    bending_stiffness: float
+    torsional_stiffness: float
+    shear_stiffness: float
+    axial_stiffness: float
+    tendon_offsets: FloatArray
+    tendon_end_section: tuple[int, ...]
+
+    @property
+    def length(self) -> float:
+        """Total length (m)."""
+        return float(np.sum(self.section_lengths))
+
+
+@dataclass(frozen=True)
+class CosseratSolution:
+    """A solved Cosserat rod.
+
+    Attributes
+    ----------
+    arc_length : ndarray, shape (K,)
+        Material arc length σ of the stored points (m), from 0 to the rod length.
+    positions : ndarray, shape (K, 3)
+        Backbone points p(σ) in the base frame (m).
+    rotations : ndarray, shape (K, 3, 3)
+        Cross-section frames R(σ).
+    shear_strain, curvature : ndarray, shape (K, 3)
+        v(σ) and u(σ) in the body frame (1, 1/m); at a tendon end the value after the jump.
+    tendon_lengths : ndarray, shape (m,)
+        Length of every tendon from the base to its end (m), ``∫ |p_i^b| dσ``.
+    residual : float
+        Final shooting residual (dimensionless).
+    iterations : int
+        Residual evaluations used by the root finder.
+    """
+
+    arc_length: FloatArray
+    positions: FloatArray
+    rotations: FloatArray
+    shear_strain: FloatArray
+    curvature: FloatArray
+    tendon_lengths: FloatArray
+    residual: float
+    iterations: int
+
+    @property
+    def tip_position(self) -> FloatArray:
+        """p at the tip, shape (3,) (m)."""
+        out: FloatArray = self.positions[-1]
+        return out
+
+    @property
+    def tip_rotation(self) -> FloatArray:
+        """R at the tip, shape (3, 3)."""
+        out: FloatArray = self.rotations[-1]
+        return out
+
+
+def rod_of(robot: ContinuumRobot) -> TendonRod:
+    """The Cosserat description of a continuum robot (shear correction factor 1, J = 2I)."""
+    r = robot.rod
+    offsets = np.stack(
+        [
+            robot.cable_radii * np.cos(robot.cable_angles),
+            robot.cable_radii * np.sin(robot.cable_angles),
+            np.zeros(robot.num_cables),
+        ],
+        axis=1,
+    )
+    return TendonRod(
+        section_lengths=np.array([s.length for s in robot.sections]),
+        bending_stiffness=r.bending_stiffness,
+        torsional_stiffness=r.torsional_stiffness,
+        shear_stiffness=r.shear_stiffness,
+        axial_stiffness=r.axial_stiffness,
+        tendon_offsets=offsets,
+        tendon_end_section=tuple(c.section for c in robot.cables),
+    )
+
+
+class _Integrator:
+    """Batched fixed-step RK4 integration of the rod equations over all sections (compiled
+    kernel :mod:`cablerobot.continuum._rod_kernel`)."""
+
+    def __init__(self, rod: TendonRod, tensions: FloatArray, steps: tuple[int, ...]) -> None:
+        self.rod = rod
+        self.kse = np.array([rod.shear_stiffness, rod.shear_stiffness, rod.axial_stiffness])
+        self.kbt = np.array([rod.bending_stiffness, rod.bending_stiffness, rod.torsional_stiffness])
+        self.tensions = np.ascontiguousarray(tensions, dtype=np.float64)
+        self.offsets = np.ascontiguousarray(rod.tendon_offsets, dtype=np.float64)
+        self.steps = steps
+        ends = np.array(rod.tendon_end_section)
+        nsec = len(steps)
+        self.along = np.array([(ends >= j).astype(float) for j in range(nsec)])
+        self.ending = np.array([(ends == j).astype(float) for j in range(nsec)])
+        self.last_ending = np.nonzero(ends == nsec - 1)[0]
+        self.section_lengths = np.ascontiguousarray(rod.section_lengths, dtype=np.float64)
+        self.step_counts = np.array(steps, dtype=np.int64)
+
+    def integrate(self, y0: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Integrate shots ``(B, 18)`` from the base; returns the tip states ``(B, 18)``, the
+        states of shot 0 at every step ``(1 + Σ steps, 18)`` and the tendon lengths ``(B, m)``."""
+        stored = np.empty((1 + int(self.step_counts.sum()), 18))
+        lengths = np.empty((y0.shape[0], self.offsets.shape[0]))
+        tip = _rod_kernel.integrate(
+            np.ascontiguousarray(y0),
+            self.section_lengths,
+            self.step_counts,
+            self.offsets,
+            self.tensions,
+            self.along,
+            self.ending,
+            self.kse,
+            self.kbt,
+            stored,
+            lengths,
+        )
+        return tip, stored, lengths
+
+    def arc_lengths(self) -> FloatArray:
+        """Arc length of the stored states ``(1 + Σ steps,)`` (m)."""
+        out = [0.0]
+        sigma = 0.0
+        for length, n in zip(self.section_lengths, self.steps, strict=True):
+            h = float(length) / n
+            for _ in range(n):
+                sigma += h
+                out.append(sigma)
+        return np.array(out)
+
+
+def _tip_residual(
+    integ: _Integrator, y: FloatArray, tip_force: FloatArray, tip_moment: FloatArray
+) -> FloatArray:
+    """Dimensionless tip residual ``(B, 6)``: strains minus those the tip loads require."""
+    rod = integ.rod
+    batch = y.shape[0]
+    rot = y[:, 3:12].reshape(batch, 3, 3)
+    v, u = y[:, 12:15], y[:, 15:18]
+    idx = integ.last_ending
+    r = integ.offsets[idx]
+    pb = np.cross(u[:, None, :], r[None]) + v[:, None, :]
+    f = integ.tensions[idx][None, :, None] * pb / np.linalg.norm(pb, axis=-1)[..., None]
+    force_body = np.einsum("bji,j->bi", rot, tip_force) - f.sum(axis=1)
+    moment_body = np.einsum("bji,j->bi", rot, tip_moment) - np.cross(r[None], f).sum(axis=1)
+    strain = v.copy()
+    strain[:, 2] -= 1.0
+    res_v = strain - force_body / integ.kse
+    res_u = (u - moment_body / integ.kbt) * rod.length
+    return np.concatenate([res_v, res_u], axis=1)
+
+
+def _initial_state(x: FloatArray) -> FloatArray:
+    """Base states ``(B, 18)`` from shooting unknowns ``(B, 6) = [v(0), u(0)]``."""
+    y = np.zeros((x.shape[0], 18))
+    y[:, 3:12] = np.eye(3).reshape(9)
+    y[:, 12:18] = x
+    return y
+
+
+def constant_curvature_guess(rod: TendonRod, tensions: FloatArray) -> FloatArray:
+    """Shooting unknowns ``[v(0), u(0)]`` of the frictionless, unloaded solution, shape (6,)."""
+    f = np.zeros(3)
+    m = np.zeros(3)
+    for i, tau in enumerate(tensions):
+        f[2] += tau
+        m += tau * np.cross(rod.tendon_offsets[i], [0.0, 0.0, 1.0])
+    kse = np.array([rod.shear_stiffness, rod.shear_stiffness, rod.axial_stiffness])
+    kbt = np.array([rod.bending_stiffness, rod.bending_stiffness, rod.torsional_stiffness])
+    return np.concatenate([np.array([0.0, 0.0, 1.0]) - f / kse, -m / kbt])
+
+
+def solve(
+    rod: TendonRod,
+    tensions: ArrayLike,
+    *,
+    tip_force: ArrayLike = (0.0, 0.0, 0.0),
+    tip_moment: ArrayLike = (0.0, 0.0, 0.0),
+    steps: int | tuple[int, ...] = 40,
+    guess: ArrayLike | None = None,
+    tolerance: float = TOLERANCE,
+) -> CosseratSolution:
+    """Static equilibrium of a tendon-driven Cosserat rod.
+
+    Parameters
+    ----------
+    rod : TendonRod
+        Stiffnesses, sections and tendon routing (see :func:`rod_of` for a robot).
+    tensions : array_like, shape (m,)
+        Tendon tensions at the base (N), ≥ 0 (frictionless: constant along each tendon).
+    tip_force, tip_moment : array_like, shape (3,)
+        External force (N) and moment (N·m) on the tip, in the base frame.
+    steps : int or tuple of int
+        RK4 steps per section (one value for all or one per section).
+    guess : array_like, shape (6,), optional
+        Starting ``[v(0), u(0)]``; default the constant-curvature solution.
+    tolerance : float
+        Largest accepted final residual (dimensionless).
+
+    Returns
+    -------
+    CosseratSolution
+
+    Raises
+    ------
+    ConvergenceError
+        If the root finder stops with a residual above ``tolerance``.
+    """
+    tau = as_float_array(tensions, "tensions", (rod.tendon_offsets.shape[0],))
+    if tau.ndim != 1 or np.any(tau < 0.0):
+        raise ValueError("tensions must be a (m,) array of values >= 0 N")
+    force = as_float_array(tip_force, "tip_force", (3,))
+    moment = as_float_array(tip_moment, "tip_moment", (3,))
+    nsec = len(rod.section_lengths)
+    per = (steps,) * nsec if isinstance(steps, int) else tuple(steps)
+    if len(per) != nsec or min(per) < 1:
+        raise ValueError(f"steps must be >= 1 per section ({nsec} sections), got {steps}")
+    integ = _Integrator(rod, tau, per)
+    x0 = constant_curvature_guess(rod, tau) if guess is None else np.asarray(guess, float)
+    scale = np.array([1.0, 1.0, 1.0, *(np.full(3, 1.0 / rod.length))])
+    eps = 1e-7
+
+    def fun(x: FloatArray) -> FloatArray:
+        y, _, _ = integ.integrate(_initial_state(x[None]))
+        res: FloatArray = _tip_residual(integ, y, force, moment)[0]
+        return res
+
+    def jac(x: FloatArray) -> FloatArray:
+        shots = np.vstack([x, x + np.diag(eps * scale)])
+        y, _, _ = integ.integrate(_initial_state(shots))
+        res = _tip_residual(integ, y, force, moment)
+        out: FloatArray = ((res[1:] - res[0]) / (eps * scale)[:, None]).T
+        return out
+
+    sol = root(fun, x0, jac=jac, method="hybr", options={"xtol": 1e-14})
+    x = np.asarray(sol.x)
+    y, states, lengths = integ.integrate(_initial_state(x[None]))
+    residual = float(np.max(np.abs(_tip_residual(integ, y, force, moment))))
+    evaluations = int(sol.nfev) + int(getattr(sol, "njev", 0))
+    if not residual <= tolerance:
+        raise ConvergenceError(
+            f"Cosserat shooting did not converge: residual {residual:.3g} > {tolerance:g} "
+            f"({sol.message})",
+            residual=residual,
+            iterations=evaluations,
+        )
+    return CosseratSolution(
+        arc_length=integ.arc_lengths(),
+        positions=states[:, 0:3],
+        rotations=states[:, 3:12].reshape(-1, 3, 3),
+        shear_strain=states[:, 12:15],
+        curvature=states[:, 15:18],
+        tendon_lengths=lengths[0],
+        residual=residual,
+        iterations=evaluations,
+    )
+
+
+def solve_robot(
+    robot: ContinuumRobot,
+    tensions: ArrayLike,
+    *,
+    tip_force: ArrayLike = (0.0, 0.0, 0.0),
+    tip_moment: ArrayLike = (0.0, 0.0, 0.0),
+    steps_per_unit: int = 2,
+    guess: ArrayLike | None = None,
+) -> CosseratSolution:
+    """:func:`solve` for a continuum robot, with ``steps_per_unit`` RK4 steps per unit."""
+    return solve(
+        rod_of(robot),
+        tensions,
+        tip_force=tip_force,
+        tip_moment=tip_moment,
+        steps=tuple(s.units * steps_per_unit for s in robot.sections),
+        guess=guess,
+    )

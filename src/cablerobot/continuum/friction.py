@@ -1,0 +1,339 @@
+"""Per-unit statics of a cable-driven continuum robot with capstan friction (REFERENCE §4).
+
+The study's model (Bousbia 2022, section 4): every unit bends as its own circular arc, linear
+elastic, under the moment of the cables running along it; friction at the disk holes makes the
+cable tension change from unit to unit, so the section has a variable curvature.
+
+* **Moment and curvature of unit k.** Cable j at distance d_j and angle β_j, with tension T_{j,k}
+  along unit k, exerts on the rod the moment ``T_{j,k} d_j (ẑ × r̂_j)`` (unit-k frame); the unit
+  bends towards the pulled cables with the curvature vector ``u_k = M_k / EI``, i.e.
+  ``κ_k e^{iφ_k} = (1/EI) Σ_j T_{j,k} d_j e^{iβ_j}``. Without friction and without external load
+  this is the Cosserat-rod solution (:mod:`~cablerobot.continuum.cosserat`).
+* **Turn of the cable at a hole.** Between two disks a cable runs along the chord of its unit; the
+  chord of a unit bent by θ makes the angle θ/2 with both disk normals, in the unit's bending
+  plane, for every cable. At the base disk the cable comes straight from the actuator and turns by
+  ``θ₁/2``; at the disk between units k and k+1 it turns by the angle between the two chords,
+  ``(θ_k + θ_{k+1})/2`` when both units bend in the same plane (in general the angle between the
+  chord directions, computed here). The turn angle is the same for every cable at a disk.
+* **Capstan (belt) friction** at a hole where the cable turns by β: ``T_out = T_in e^{∓μβ}``,
+  − when the cable slides towards the base (*pulling*, motion = +1), + when it slides away from
+  it (*releasing*, motion = −1). Between the two bounds the cable sticks and keeps its tension
+  (:func:`quasi_static_path`), which gives hysteresis. μ = 0 is the frictionless case.
+* **Coupling.** θ depends on T and T on θ; the tensions of unit k depend only on units ≤ k, so the
+  solution marches from the base, solving a small fixed point per unit (it contracts with the
+  factor ≈ μ θ_k / 2 ≪ 1).
+
+Units are N, m, rad; batch axes lead: base tensions ``(..., m)``, per-unit arrays ``(..., m, N)``
+and ``(..., N)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobot.continuum import kinematics
+from cablerobot.errors import ConvergenceError
+from cablerobot.spatial import FloatArray, as_float_array
+
+if TYPE_CHECKING:
+    from cablerobot.continuum.robot import ContinuumRobot
+
+#: Relative tolerance of the per-unit fixed point on the tensions.
+TOLERANCE = 1e-12
+#: Iteration cap of the per-unit fixed point.
+MAX_ITERATIONS = 200
+
+PULLING = 1.0
+RELEASING = -1.0
+
+
+@dataclass(frozen=True)
+class UnitStatics:
+    """Equilibrium of the per-unit model for a batch of base tensions.
+
+    Attributes
+    ----------
+    base_tensions : ndarray, shape (..., m)
+        Tensions applied at the base (N).
+    unit_tensions : ndarray, shape (..., m, N)
+        Tension of every cable along every unit (N); 0 where the cable does not run.
+    kappa, phi, theta : ndarray, shape (..., N)
+        Curvature (1/m), bending-plane angle (rad, in the unit's base frame) and bending angle
+        (rad) of every unit.
+    turn_angles : ndarray, shape (..., N)
+        Angle by which the cables turn at the hole at the base of every unit (rad).
+    disk_frames : Frame
+        Frame of the disk on top of every unit, ``position (..., N, 3)``,
+        ``rotation (..., N, 3, 3)``, robot base frame (m).
+    unit_lengths : ndarray, shape (N,)
+        Length of every unit (m).
+    """
+
+    base_tensions: FloatArray
+    unit_tensions: FloatArray
+    kappa: FloatArray
+    phi: FloatArray
+    theta: FloatArray
+    turn_angles: FloatArray
+    disk_frames: kinematics.Frame
+    unit_lengths: FloatArray
+
+    @property
+    def tip_position(self) -> FloatArray:
+        """Centre of the last disk, shape (..., 3) (m)."""
+        return self.disk_frames.position[..., -1, :]
+
+    @property
+    def tip_rotation(self) -> FloatArray:
+        """Orientation of the last disk, shape (..., 3, 3)."""
+        return self.disk_frames.rotation[..., -1, :, :]
+
+    def backbone(self, samples_per_unit: int = 8) -> FloatArray:
+        """Points of the backbone, ``(..., N·samples_per_unit + 1, 3)`` (m), from the base."""
+        n = self.kappa.shape[-1]
+        frac = np.arange(1, samples_per_unit + 1) / samples_per_unit
+        base_pos = np.concatenate(
+            [np.zeros((*self.kappa.shape[:-1], 1, 3)), self.disk_frames.position[..., :-1, :]],
+            axis=-2,
+        )
+        eye = np.broadcast_to(np.eye(3), (*self.kappa.shape[:-1], 1, 3, 3))
+        base_rot = np.concatenate([eye, self.disk_frames.rotation[..., :-1, :, :]], axis=-3)
+        local = kinematics.arc_frame(
+            self.kappa[..., None], self.phi[..., None], self.unit_lengths[:, None] * frac
+        ).position  # (..., N, S, 3)
+        pts = base_pos[..., None, :] + np.einsum("...nij,...nsj->...nsi", base_rot, local)
+        pts = pts.reshape((*self.kappa.shape[:-1], n * samples_per_unit, 3))
+        start = np.zeros((*self.kappa.shape[:-1], 1, 3))
+        return np.concatenate([start, pts], axis=-2)
+
+
+def unit_curvature(
+    unit_tensions: ArrayLike,
+    *,
+    radii: ArrayLike,
+    angles: ArrayLike,
+    bending_stiffness: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Curvature and bending plane of units from the tensions of the cables along them.
+
+    Parameters
+    ----------
+    unit_tensions : array_like, shape (..., m, N)
+        Tension of each of the m cables along each of the N units (N).
+    radii, angles : array_like, shape (m,)
+        Cable distances d_j (m) and angles β_j (rad).
+    bending_stiffness : float
+        EI (N·m²).
+
+    Returns
+    -------
+    kappa, phi : ndarray, shape (..., N)
+        ``κ e^{iφ} = (1/EI) Σ_j T_j d_j e^{iβ_j}`` (1/m, rad); φ = 0 where κ = 0.
+    """
+    t = np.asarray(unit_tensions, dtype=np.float64)
+    d = np.asarray(radii, dtype=np.float64)
+    b = np.asarray(angles, dtype=np.float64)
+    mx = np.einsum("...jk,j->...k", t, d * np.cos(b))
+    my = np.einsum("...jk,j->...k", t, d * np.sin(b))
+    return np.hypot(mx, my) / bending_stiffness, np.arctan2(my, mx)
+
+
+def _chord(theta: FloatArray, phi: FloatArray, sign: float) -> FloatArray:
+    """Unit chord direction of units in a disk frame: +1 leaving the base disk, −1 arriving at
+    the top disk (expressed in that disk's frame)."""
+    half = 0.5 * theta
+    s = np.sin(half)
+    return np.stack([sign * np.cos(phi) * s, sign * np.sin(phi) * s, np.cos(half)], axis=-1)
+
+
+def _turn(incoming: FloatArray, outgoing: FloatArray) -> FloatArray:
+    """Angle between unit vectors ``(..., 3)`` (rad), accurate near 0."""
+    cross = np.linalg.norm(np.cross(incoming, outgoing), axis=-1)
+    dot = np.einsum("...i,...i->...", incoming, outgoing)
+    out: FloatArray = np.arctan2(cross, dot)
+    return out
+
+
+def _march(
+    robot: ContinuumRobot,
+    base: FloatArray,
+    mu: float,
+    rule: str,
+    motion: FloatArray,
+    previous: FloatArray | None,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """March from the base, solving the fixed point of every unit.
+
+    ``rule``: "slide" uses ``motion`` (±1 per cable); "stick" clips the previous unit tensions
+    between the capstan bounds (quasi-static step of a path).
+    """
+    n = robot.num_units
+    d, beta, ei = robot.cable_radii, robot.cable_angles, robot.rod.bending_stiffness
+    lengths = robot.unit_lengths
+    routing = robot.routing.astype(bool)
+    batch = base.shape[:-1]
+    tensions = np.zeros((*batch, robot.num_cables, n))
+    kappa = np.zeros((*batch, n))
+    phi = np.zeros((*batch, n))
+    turns = np.zeros((*batch, n))
+    incoming = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (*batch, 3))
+    proximal = base
+    for k in range(n):
+        active = routing[:, k]
+        guess = np.where(active, proximal, 0.0)
+        for _ in range(MAX_ITERATIONS):
+            kk, pk = unit_curvature(guess[..., None], radii=d, angles=beta, bending_stiffness=ei)
+            kk, pk = kk[..., 0], pk[..., 0]
+            turn = _turn(incoming, _chord(kk * lengths[k], pk, 1.0))
+            factor = np.exp(mu * turn)[..., None]
+            lo, hi = proximal / factor, proximal * factor
+            if rule == "slide":
+                new = np.where(motion > 0.0, lo, hi)
+            else:
+                assert previous is not None
+                new = np.clip(previous[..., k], lo, hi)
+            new = np.where(active, new, 0.0)
+            change = np.max(np.abs(new - guess), initial=0.0)
+            scale = max(float(np.max(np.abs(new), initial=0.0)), 1e-300)
+            guess = new
+            if change <= TOLERANCE * scale:
+                break
+        else:
+            raise ConvergenceError(
+                f"capstan fixed point of unit {k} did not converge in {MAX_ITERATIONS} "
+                f"iterations (change {change:.3g} N)",
+                residual=float(change),
+                iterations=MAX_ITERATIONS,
+            )
+        kk, pk = unit_curvature(guess[..., None], radii=d, angles=beta, bending_stiffness=ei)
+        kappa[..., k], phi[..., k] = kk[..., 0], pk[..., 0]
+        turns[..., k] = _turn(incoming, _chord(kappa[..., k] * lengths[k], phi[..., k], 1.0))
+        tensions[..., k] = guess
+        incoming = _chord(kappa[..., k] * lengths[k], phi[..., k], -1.0)
+        proximal = guess
+    return tensions, kappa, phi, turns
+
+
+def _result(
+    robot: ContinuumRobot,
+    base: FloatArray,
+    tensions: FloatArray,
+    kappa: FloatArray,
+    phi: FloatArray,
+    turns: FloatArray,
+) -> UnitStatics:
+    lengths = robot.unit_lengths
+    frames = kinematics.chain_frames(kappa, phi, lengths)
+    return UnitStatics(
+        base_tensions=base,
+        unit_tensions=tensions,
+        kappa=kappa,
+        phi=phi,
+        theta=kappa * lengths,
+        turn_angles=turns,
+        disk_frames=frames,
+        unit_lengths=np.asarray(lengths),
+    )
+
+
+def _check_tensions(robot: ContinuumRobot, tensions: ArrayLike) -> FloatArray:
+    base = as_float_array(tensions, "tensions", (robot.num_cables,))
+    if np.any(base < 0.0) or not np.all(np.isfinite(base)):
+        raise ValueError("cable tensions must be finite and >= 0 N (cables only pull)")
+    return base
+
+
+def solve_statics(
+    robot: ContinuumRobot,
+    tensions: ArrayLike,
+    *,
+    motion: ArrayLike,
+    friction_coefficient: float,
+) -> UnitStatics:
+    """Per-unit equilibrium with every cable sliding in a given direction.
+
+    Parameters
+    ----------
+    robot : ContinuumRobot
+        Geometry, cable routing and rod stiffness.
+    tensions : array_like, shape (..., m)
+        Tensions applied at the base (N), ≥ 0.
+    motion : array_like, broadcast to (..., m)
+        +1 (:data:`PULLING`): the cable slides towards the base, friction lowers the tension
+        distally; −1 (:data:`RELEASING`): it slides away, friction raises it.
+    friction_coefficient : float
+        μ ≥ 0; 0 gives the frictionless, constant-curvature-per-section solution.
+
+    Returns
+    -------
+    UnitStatics
+    """
+    if friction_coefficient < 0.0:
+        raise ValueError(f"friction_coefficient must be >= 0, got {friction_coefficient}")
+    base = _check_tensions(robot, tensions)
+    mot = np.broadcast_to(np.asarray(motion, dtype=np.float64), base.shape)
+    if not np.all(np.isin(mot, (PULLING, RELEASING))):
+        raise ValueError("motion must be +1 (pulling) or -1 (releasing) for every cable")
+    t, k, p, turns = _march(robot, base, friction_coefficient, "slide", mot, None)
+    return _result(robot, base, t, k, p, turns)
+
+
+def quasi_static_path(
+    robot: ContinuumRobot,
+    tensions: ArrayLike,
+    *,
+    friction_coefficient: float,
+    initial_unit_tensions: ArrayLike | None = None,
+) -> UnitStatics:
+    """Quasi-static sequence of equilibria for a history of base tensions, with stick and slip.
+
+    At each step the tension of cable j along unit k stays what it was unless the capstan bounds
+    ``[T_{j,k−1} e^{−μβ_k}, T_{j,k−1} e^{+μβ_k}]`` exclude it, in which case the cable slips and
+    takes the nearest bound (a play operator per hole). A rising base tension therefore gives the
+    pulling profile, a falling one first sticks, then slips in the releasing direction: the tip
+    path shows hysteresis.
+
+    Parameters
+    ----------
+    robot : ContinuumRobot
+    tensions : array_like, shape (K, m)
+        Base tensions at the K successive steps (N), ≥ 0.
+    friction_coefficient : float
+        μ ≥ 0.
+    initial_unit_tensions : array_like, shape (m, N), optional
+        Tensions along the units before the first step; default zero (a relaxed robot).
+
+    Returns
+    -------
+    UnitStatics
+        With leading axis K.
+    """
+    if friction_coefficient < 0.0:
+        raise ValueError(f"friction_coefficient must be >= 0, got {friction_coefficient}")
+    history = _check_tensions(robot, tensions)
+    if history.ndim != 2:
+        raise ValueError(f"Expected `tensions` to have shape (K, m), got {history.shape}")
+    shape = (robot.num_cables, robot.num_units)
+    prev = (
+        np.zeros(shape)
+        if initial_unit_tensions is None
+        else as_float_array(initial_unit_tensions, "initial_unit_tensions", shape[1:])
+    )
+    if prev.shape != shape:
+        raise ValueError(f"Expected `initial_unit_tensions` of shape {shape}, got {prev.shape}")
+    out_t, out_k, out_p, out_turn = [], [], [], []
+    no_motion = np.zeros(robot.num_cables)
+    for base in history:
+        t, k, p, turns = _march(robot, base, friction_coefficient, "stick", no_motion, prev)
+        prev = t
+        out_t.append(t)
+        out_k.append(k)
+        out_p.append(p)
+        out_turn.append(turns)
+    return _result(
+        robot, history, np.stack(out_t), np.stack(out_k), np.stack(out_p), np.stack(out_turn)
+    )

@@ -1,0 +1,460 @@
+"""Constant-curvature kinematics of cable-driven continuum robots (REFERENCE §4, Bousbia 2022).
+
+Frame of a section: origin at the centre of its base disk, z along the straight backbone, x towards
+the cable at angle β = 0. A section bent with constant curvature is described by its arc
+parameters: curvature κ (1/m), bending-plane angle φ (rad, from x about z) and arc length s (m); the
+bending angle is θ = κ s (rad). The tip of the arc is at
+
+    p = s · [cos φ · (1 − cos θ)/θ,  sin φ · (1 − cos θ)/θ,  sin θ / θ]
+
+and the tip frame is ``R = Rz(φ) Ry(θ) Rz(−φ)`` (no twist about the backbone). Written with
+``(1 − cos θ)/θ = sin(θ/2) · sinc(θ/2)`` and ``sin θ/θ = sinc(θ)`` (``sinc(x) = sin x / x``) every
+formula here is exact at the straight pose κ = 0: nothing is divided by κ.
+
+Cable ``i`` runs parallel to the backbone at distance ``d_i`` and angle ``β_i`` around it, through the
+holes of the spacer disks. Its length over one section is
+
+* continuous routing (the cable follows the offset curve): ``l_i = s − θ d_i cos(β_i − φ)``;
+* ``n`` spacer disks (straight chords between holes of consecutive disks, n units):
+  ``l_i = 2 n sin(θ / 2n) (1/κ − d_i cos(β_i − φ))``.
+
+Both are affine in ``(c, a, b) = (s, θ cos φ, θ sin φ)`` (continuous) or in
+``(C, D cos φ, D sin φ)`` with ``C = 2n sin(θ/2n)/κ``, ``D = 2n sin(θ/2n)`` (disks), which gives the
+inverse mapping, cable lengths → arc parameters, in closed form for any number m ≥ 3 of cables at
+any (not all equal modulo π) angles, by linear least squares (exact when the lengths are consistent).
+
+All functions broadcast over leading batch axes; units are SI (m, rad).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobot.errors import CableRobotError, ShapeError
+from cablerobot.spatial import FloatArray, as_float_array
+
+#: Default tolerance (m) on ``|s − L|`` when checking that a tip point is reachable by an
+#: inextensible backbone of length L.
+REACH_TOLERANCE = 1e-9
+
+#: Configurations processed at once by :func:`arc_frame` (keeps temporaries in cache).
+CHUNK = 16384
+
+
+class UnreachableError(CableRobotError, ValueError):
+    """A tip point or a set of cable lengths that no constant-curvature arc produces."""
+
+
+@dataclass(frozen=True)
+class ArcParameters:
+    """Arc parameters of constant-curvature sections, arrays of one common shape ``(...)``.
+
+    Attributes
+    ----------
+    kappa : ndarray
+        Curvature κ (1/m), ≥ 0 when returned by the inverse models.
+    theta : ndarray
+        Bending angle θ = κ s (rad).
+    phi : ndarray
+        Bending-plane angle φ (rad), from the section's x axis about z, in (−π, π].
+    arc_length : ndarray
+        Arc length s (m).
+    """
+
+    kappa: FloatArray
+    theta: FloatArray
+    phi: FloatArray
+    arc_length: FloatArray
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Rigid frames: position and rotation, batched on leading axes.
+
+    Attributes
+    ----------
+    position : ndarray, shape (..., 3)
+        Origin of the frame in the parent frame (m).
+    rotation : ndarray, shape (..., 3, 3)
+        Rotation mapping vectors of the frame to the parent frame.
+    """
+
+    position: FloatArray
+    rotation: FloatArray
+
+    def as_matrix(self) -> FloatArray:
+        """Homogeneous transforms, shape ``(..., 4, 4)``."""
+        out = np.zeros((*self.position.shape[:-1], 4, 4))
+        out[..., :3, :3] = self.rotation
+        out[..., :3, 3] = self.position
+        out[..., 3, 3] = 1.0
+        return out
+
+
+def _sinc(x: FloatArray) -> FloatArray:
+    """``sin(x)/x`` with the value 1 at 0 (numpy's ``sinc`` is normalised by π)."""
+    out: FloatArray = np.sinc(x / np.pi)
+    return out
+
+
+def _broadcast(*arrays: ArrayLike) -> list[FloatArray]:
+    return [np.asarray(a, dtype=np.float64) for a in np.broadcast_arrays(*arrays)]
+
+
+def arc_frame(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike) -> Frame:
+    """Forward constant-curvature kinematics: the tip frame of arcs.
+
+    Parameters
+    ----------
+    kappa : array_like
+        Curvature κ (1/m); any sign (κ < 0 equals φ + π), 0 gives the straight pose exactly.
+    phi : array_like
+        Bending-plane angle φ (rad).
+    length : array_like
+        Arc length s (m).
+
+    The three broadcast to a common batch shape ``(...)``.
+
+    Returns
+    -------
+    Frame
+        ``position (..., 3)`` and ``rotation (..., 3, 3) = Rz(φ) Ry(θ) Rz(−φ)``, θ = κ s, in the
+        section's base frame.
+    """
+    k, p, s = _broadcast(kappa, phi, length)
+    shape = k.shape
+    k, p, s = k.reshape(-1), p.reshape(-1), s.reshape(-1)
+    n = k.size
+    pos = np.empty((n, 3))
+    rot = np.empty((n, 3, 3))
+    for start in range(0, n, CHUNK):
+        sl = slice(start, start + CHUNK)
+        _arc_kernel(k[sl], p[sl], s[sl], pos[sl], rot[sl])
+    return Frame(pos.reshape((*shape, 3)), rot.reshape((*shape, 3, 3)))
+
+
+def _arc_kernel(
+    k: FloatArray, p: FloatArray, s: FloatArray, pos: FloatArray, rot: FloatArray
+) -> None:
+    """Fill ``pos (n, 3)`` and ``rot (n, 3, 3)`` for flat arrays of arc parameters."""
+    theta = k * s
+    half = 0.5 * theta
+    cp, sp = np.cos(p), np.sin(p)
+    ct, st = np.cos(theta), np.sin(theta)
+    # (1 - cos θ)/θ written without division: sin(θ/2) sinc(θ/2).
+    radial = s * np.sin(half) * _sinc(half)
+    pos[:, 0] = cp * radial
+    pos[:, 1] = sp * radial
+    pos[:, 2] = s * _sinc(theta)
+    vc = 1.0 - ct
+    rot[:, 0, 0] = 1.0 - cp * cp * vc
+    rot[:, 0, 1] = -cp * sp * vc
+    rot[:, 0, 2] = cp * st
+    rot[:, 1, 0] = rot[:, 0, 1]
+    rot[:, 1, 1] = 1.0 - sp * sp * vc
+    rot[:, 1, 2] = sp * st
+    rot[:, 2, 0] = -cp * st
+    rot[:, 2, 1] = -sp * st
+    rot[:, 2, 2] = ct
+
+
+def arc_points(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike, samples: int) -> FloatArray:
+    """Points of the backbone curve of arcs, evenly spaced in arc length.
+
+    Parameters
+    ----------
+    kappa, phi, length : array_like
+        Arc parameters (1/m, rad, m), broadcasting to ``(...)``.
+    samples : int
+        Number of points, ≥ 2, from the base (arc length 0) to the tip (arc length s).
+
+    Returns
+    -------
+    ndarray, shape (..., samples, 3)
+        Backbone points in the section's base frame (m).
+    """
+    if samples < 2:
+        raise ValueError(f"samples must be >= 2, got {samples}")
+    k, p, s = _broadcast(kappa, phi, length)
+    frac = np.linspace(0.0, 1.0, samples)
+    frame = arc_frame(k[..., None], p[..., None], s[..., None] * frac)
+    return frame.position
+
+
+def compose(first: Frame, second: Frame) -> Frame:
+    """The frame ``second`` expressed in ``first``'s parent: ``T = T_first · T_second``.
+
+    Both frames broadcast over their batch axes.
+    """
+    rot = np.einsum("...ij,...jk->...ik", first.rotation, second.rotation)
+    pos = first.position + np.einsum("...ij,...j->...i", first.rotation, second.position)
+    return Frame(pos, rot)
+
+
+def chain_frames(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike) -> Frame:
+    """Piecewise-constant-curvature forward kinematics of sections (or units) stacked in series.
+
+    Parameters
+    ----------
+    kappa, phi : array_like, shape (..., n)
+        Curvature (1/m) and bending-plane angle (rad) of each of the n arcs, the angle φ of arc j
+        measured in the tip frame of arc j − 1 (arcs have no twist, so the cable angles β are the
+        same in every disk frame).
+    length : array_like, shape (..., n)
+        Arc lengths (m) (broadcast with kappa and phi, e.g. shape ``(n,)``).
+
+    Returns
+    -------
+    Frame
+        ``position (..., n, 3)``, ``rotation (..., n, 3, 3)``: the tip frame of every arc in the
+        base frame of the first one.
+    """
+    k, p, s = _broadcast(kappa, phi, length)
+    if k.ndim == 0:
+        raise ShapeError("Expected `kappa` to have shape (..., n), got ()")
+    local = arc_frame(k, p, s)
+    n = k.shape[-1]
+    pos = np.empty_like(local.position)
+    rot = np.empty_like(local.rotation)
+    pos[..., 0, :] = local.position[..., 0, :]
+    rot[..., 0, :, :] = local.rotation[..., 0, :, :]
+    for j in range(1, n):
+        prev_r = rot[..., j - 1, :, :]
+        pos[..., j, :] = pos[..., j - 1, :] + np.einsum(
+            "...ij,...j->...i", prev_r, local.position[..., j, :]
+        )
+        rot[..., j, :, :] = np.einsum("...ij,...jk->...ik", prev_r, local.rotation[..., j, :, :])
+    return Frame(pos, rot)
+
+
+def inverse_point(point: ArrayLike) -> ArcParameters:
+    """Inverse constant-curvature kinematics: the arc whose tip is a given point (eq. 2–4).
+
+    With ``r = √(X² + Y²)`` and ``ρ² = X² + Y² + Z²``: ``φ = atan2(Y, X)``, ``κ = 2 r / ρ²``,
+    ``θ = 2 atan2(r, Z)`` and ``s = θ / κ = ρ α / sin α`` with ``α = θ/2`` (exact on the axis,
+    where κ = 0, θ = 0, s = Z). The tip orientation is then fixed by the point: a constant-curvature
+    arc has two degrees of freedom plus its length.
+
+    Parameters
+    ----------
+    point : array_like, shape (..., 3)
+        Tip position in the section's base frame (m). The base itself (ρ = 0) and points on the
+        negative z axis (the arc would be a full circle) have no arc.
+
+    Returns
+    -------
+    ArcParameters
+        Arrays of shape ``(...)``; κ ≥ 0, θ ∈ [0, 2π), φ ∈ (−π, π] (0 on the axis).
+
+    Raises
+    ------
+    UnreachableError
+        If a point is the base or on the negative z axis.
+    """
+    pt = as_float_array(point, "point", (3,))
+    x, y, z = pt[..., 0], pt[..., 1], pt[..., 2]
+    r = np.hypot(x, y)
+    rho2 = x * x + y * y + z * z
+    bad = (rho2 == 0.0) | ((r == 0.0) & (z < 0.0))
+    if np.any(bad):
+        first = pt.reshape(-1, 3)[int(np.argmax(np.ravel(bad)))]
+        raise UnreachableError(
+            f"point {first.tolist()} m: no constant-curvature arc ends at the base or on the "
+            "negative z axis"
+        )
+    phi = np.arctan2(y, x)
+    alpha = np.arctan2(r, z)
+    kappa = 2.0 * r / rho2
+    theta = 2.0 * alpha
+    arc_length = np.sqrt(rho2) / _sinc(alpha)
+    return ArcParameters(kappa, theta, phi, arc_length)
+
+
+def check_reachable(
+    point: ArrayLike, length: float, *, tolerance: float = REACH_TOLERANCE
+) -> ArcParameters:
+    """Inverse kinematics of an inextensible section of length L, with the reachability check.
+
+    A constant-curvature backbone of fixed length L reaches exactly the points whose arc length
+    (from :func:`inverse_point`) equals L — a surface of revolution through (0, 0, L), not a
+    volume. Points off it need another length (an extensible or multi-section robot).
+
+    Parameters
+    ----------
+    point : array_like, shape (..., 3)
+        Tip positions (m), base frame of the section.
+    length : float
+        Backbone length L (m).
+    tolerance : float
+        Largest accepted ``|s − L|`` (m).
+
+    Raises
+    ------
+    UnreachableError
+        Naming the first point whose arc length differs from L by more than the tolerance.
+    """
+    params = inverse_point(point)
+    gap = np.abs(params.arc_length - length)
+    if np.any(gap > tolerance):
+        idx = int(np.argmax(np.ravel(gap)))
+        s = float(np.ravel(params.arc_length)[idx])
+        raise UnreachableError(
+            f"point #{idx}: the constant-curvature arc through it has length {s:.9g} m; "
+            f"expected the backbone length {length:.9g} m (within {tolerance:g} m)"
+        )
+    return params
+
+
+def _cable_inputs(
+    radius: ArrayLike, angles: ArrayLike, disks: int | None
+) -> tuple[FloatArray, FloatArray]:
+    beta = np.asarray(angles, dtype=np.float64)
+    if beta.ndim != 1 or beta.size == 0:
+        raise ShapeError(f"Expected `angles` to have shape (m,), got {beta.shape}")
+    d = np.broadcast_to(np.asarray(radius, dtype=np.float64), beta.shape)
+    if np.any(d <= 0.0) or not np.all(np.isfinite(d)):
+        raise ValueError(f"cable radius must be finite and > 0, got {np.asarray(radius).tolist()}")
+    if disks is not None and disks < 1:
+        raise ValueError(f"disks must be >= 1 (the number of units), got {disks}")
+    return d, beta
+
+
+def cable_lengths(
+    kappa: ArrayLike,
+    phi: ArrayLike,
+    length: ArrayLike,
+    *,
+    radius: ArrayLike,
+    angles: ArrayLike,
+    disks: int | None = None,
+) -> FloatArray:
+    """Cable lengths over a constant-curvature section (arc parameters → cable lengths).
+
+    Parameters
+    ----------
+    kappa, phi, length : array_like
+        Arc parameters κ (1/m), φ (rad), s (m), broadcasting to ``(...)``.
+    radius : float or array_like, shape (m,)
+        Distance d_i of each cable from the backbone (m).
+    angles : array_like, shape (m,)
+        Angle β_i of each cable around the backbone, from x about z (rad).
+    disks : int, optional
+        Number n of spacer disks above the base disk (= units); the cable runs in straight chords
+        between consecutive holes. ``None`` (default): continuous routing.
+
+    Returns
+    -------
+    ndarray, shape (..., m)
+        Cable lengths between the base disk and the section's last disk (m).
+    """
+    d, beta = _cable_inputs(radius, angles, disks)
+    k, p, s = _broadcast(kappa, phi, length)
+    k, p, s = k[..., None], p[..., None], s[..., None]
+    offset = 1.0 - k * d * np.cos(beta - p)
+    if disks is None:
+        out: FloatArray = s * offset
+        return out
+    theta = k * s
+    return s * _sinc(theta / (2.0 * disks)) * offset
+
+
+def arc_from_cable_lengths(
+    lengths: ArrayLike,
+    *,
+    radius: ArrayLike,
+    angles: ArrayLike,
+    disks: int | None = None,
+    tolerance: float | None = 1e-9,
+) -> ArcParameters:
+    """Inverse cable mapping: the constant-curvature arc that gives measured cable lengths.
+
+    Solves the affine relations of the module docstring by linear least squares; the result is
+    exact when the lengths are consistent (always for three cables).
+
+    Parameters
+    ----------
+    lengths : array_like, shape (..., m)
+        Cable lengths over the section (m), m ≥ 3.
+    radius, angles, disks
+        As in :func:`cable_lengths`; the angles must not all be equal modulo π.
+    tolerance : float or None
+        Largest accepted least-squares residual (m) for m > 3 cables; ``None`` skips the check.
+
+    Returns
+    -------
+    ArcParameters
+        Arrays of shape ``(...)``, κ ≥ 0.
+
+    Raises
+    ------
+    UnreachableError
+        If the lengths are inconsistent (residual above tolerance) or, with disks, ask for a
+        chord sum longer than the disks allow (θ > nπ).
+    """
+    d, beta = _cable_inputs(radius, angles, disks)
+    m = beta.size
+    ell = as_float_array(lengths, "lengths", (m,))
+    design = np.stack([np.ones(m), -d * np.cos(beta), -d * np.sin(beta)], axis=1)
+    if m < 3 or np.linalg.matrix_rank(design) < 3:
+        raise ValueError(
+            f"cable angles {beta.tolist()} do not determine the arc: expected at least three "
+            "cables not all in one plane through the backbone"
+        )
+    pinv = np.linalg.pinv(design)
+    coef = ell @ pinv.T
+    if tolerance is not None and m > 3:
+        residual = np.abs(ell - coef @ design.T).max(axis=-1)
+        if np.any(residual > tolerance):
+            raise UnreachableError(
+                f"cable lengths inconsistent with a constant-curvature arc: residual "
+                f"{float(residual.max()):.3g} m > {tolerance:g} m"
+            )
+    c, a, b = coef[..., 0], coef[..., 1], coef[..., 2]
+    mag = np.hypot(a, b)
+    phi = np.arctan2(b, a)
+    if disks is None:
+        theta = mag
+        arc_length = c
+    else:
+        ratio = mag / (2.0 * disks)
+        if np.any(ratio > 1.0):
+            raise UnreachableError(
+                f"cable lengths need a bending angle above n·π = {disks}·π with {disks} disks"
+            )
+        half = np.arcsin(ratio)
+        theta = 2.0 * disks * half
+        arc_length = c / _sinc(half)
+    kappa = theta / np.where(arc_length > 0.0, arc_length, np.inf)
+    if np.any(arc_length <= 0.0):
+        raise UnreachableError("cable lengths give a non-positive arc length")
+    return ArcParameters(kappa, theta, phi, arc_length)
+
+
+def three_cable_closed_form(lengths: ArrayLike, *, radius: float, disks: int) -> ArcParameters:
+    """The published closed form for three cables at 90°, −30°, 210° with n disks (REFERENCE §4).
+
+    ``g = √(l₁²+l₂²+l₃²−l₁l₂−l₁l₃−l₂l₃)``, ``κ = 2g / (d (l₁+l₂+l₃))``,
+    ``φ = atan2(√3 (l₂+l₃−2l₁), 3 (l₃−l₂))``, ``s = [n d (l₁+l₂+l₃) / g] asin(g / (3 n d))``
+    (tdcr-modeling's convention). Kept as an independent check of
+    :func:`arc_from_cable_lengths`; undefined at the straight pose (g = 0).
+
+    Parameters
+    ----------
+    lengths : array_like, shape (..., 3)
+        Cable lengths l₁, l₂, l₃ (m).
+    radius : float
+        Cable distance d from the backbone (m).
+    disks : int
+        Number of units n.
+    """
+    ell = as_float_array(lengths, "lengths", (3,))
+    l1, l2, l3 = ell[..., 0], ell[..., 1], ell[..., 2]
+    total = l1 + l2 + l3
+    g = np.sqrt(l1 * l1 + l2 * l2 + l3 * l3 - l1 * l2 - l1 * l3 - l2 * l3)
+    kappa = 2.0 * g / (radius * total)
+    phi = np.arctan2(np.sqrt(3.0) * (l2 + l3 - 2.0 * l1), 3.0 * (l3 - l2))
+    arc_length = disks * radius * total / g * np.arcsin(g / (3.0 * disks * radius))
+    return ArcParameters(kappa, kappa * arc_length, phi, arc_length)

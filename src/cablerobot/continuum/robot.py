@@ -1,0 +1,389 @@
+"""The continuum robot object: a frozen description built from a robot file (``kind: continuum``),
+with thin methods that call the vectorised models of :mod:`~cablerobot.continuum.kinematics`,
+:mod:`~cablerobot.continuum.friction` and :mod:`~cablerobot.continuum.cosserat`.
+
+A robot is a stack of sections; a section is a stack of identical units, each a flexible rod
+segment of length ``unit_length`` topped by a rigid spacer disk. Cables run parallel to the
+backbone through holes of the disks at distance ``radius`` and angle ``angle`` around it and are
+attached to the last disk of their section. Disks are thin in the kinematics (the rod bends over
+the whole unit; the disk thickness only has to fit in the unit). Units are indexed from the base,
+globally over the sections.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobot.continuum import kinematics
+from cablerobot.spatial import FloatArray
+
+if TYPE_CHECKING:
+    from cablerobot.continuum.cosserat import CosseratSolution
+    from cablerobot.continuum.friction import UnitStatics
+
+
+def _frozen(values: ArrayLike) -> FloatArray:
+    arr = np.array(values, dtype=np.float64)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class Rod:
+    """The flexible backbone: a solid circular rod of a linear elastic isotropic material.
+
+    Attributes
+    ----------
+    youngs_modulus : float
+        E (Pa).
+    poisson_ratio : float
+        ν, in (−1, 0.5); gives the shear modulus G = E / (2 (1 + ν)).
+    diameter : float
+        Rod diameter (m).
+    """
+
+    youngs_modulus: float
+    poisson_ratio: float
+    diameter: float
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + ν)) (Pa)."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def area(self) -> float:
+        """Cross-section area A = π D² / 4 (m²)."""
+        return math.pi * self.diameter**2 / 4.0
+
+    @property
+    def second_moment(self) -> float:
+        """Second moment of area I = π D⁴ / 64 (m⁴)."""
+        return math.pi * self.diameter**4 / 64.0
+
+    @property
+    def bending_stiffness(self) -> float:
+        """EI (N·m²)."""
+        return self.youngs_modulus * self.second_moment
+
+    @property
+    def torsional_stiffness(self) -> float:
+        """G J with J = 2 I (N·m²)."""
+        return self.shear_modulus * 2.0 * self.second_moment
+
+    @property
+    def axial_stiffness(self) -> float:
+        """EA (N)."""
+        return self.youngs_modulus * self.area
+
+    @property
+    def shear_stiffness(self) -> float:
+        """G A (N) (shear correction factor 1)."""
+        return self.shear_modulus * self.area
+
+
+@dataclass(frozen=True)
+class Disks:
+    """The rigid spacer disks (one geometry for the whole robot).
+
+    Attributes
+    ----------
+    outer_diameter : float
+        Disk diameter (m).
+    hole_diameter : float
+        Diameter of the cable holes (m).
+    thickness : float
+        Disk thickness (m); thin in the kinematics (must be smaller than every unit).
+    """
+
+    outer_diameter: float
+    hole_diameter: float
+    thickness: float
+
+
+@dataclass(frozen=True)
+class Section:
+    """A stack of identical units.
+
+    Attributes
+    ----------
+    name : str
+        Label used in reports.
+    units : int
+        Number n of units (= spacer disks above the section's base).
+    unit_length : float
+        Rod length between consecutive disks (m).
+    """
+
+    name: str
+    units: int
+    unit_length: float
+
+    @property
+    def length(self) -> float:
+        """Backbone length of the section, ``units · unit_length`` (m)."""
+        return self.units * self.unit_length
+
+
+@dataclass(frozen=True)
+class ContinuumCable:
+    """One actuation cable.
+
+    Attributes
+    ----------
+    name : str
+        Label used in reports.
+    radius : float
+        Distance d of the cable from the backbone (m).
+    angle : float
+        Angle β around the backbone, from the disks' x axis about z (rad).
+    section : int
+        0-based index of the section on whose last disk the cable is attached.
+    """
+
+    name: str
+    radius: float
+    angle: float
+    section: int
+
+
+@dataclass(frozen=True)
+class ContinuumRobot:
+    """A cable-driven continuum robot (rod with spacer disks, cables through the disks).
+
+    Build one with :func:`cablerobot.load_robot` (from a YAML file or a preset) or directly.
+
+    Attributes
+    ----------
+    name : str
+        Robot name.
+    rod : Rod
+        Backbone material and cross-section.
+    disks : Disks
+        Spacer-disk geometry.
+    sections : tuple of Section
+        From the base to the tip.
+    cables : tuple of ContinuumCable
+        In the order used by every array ``(..., m)``.
+    friction_coefficient : float
+        Coulomb (capstan) friction coefficient μ between cables and disk holes.
+    description : str
+        Free text from the robot file.
+    source : str
+        File path or ``preset:NAME`` (``""`` if built in code).
+    """
+
+    name: str
+    rod: Rod
+    disks: Disks
+    sections: tuple[Section, ...]
+    cables: tuple[ContinuumCable, ...]
+    friction_coefficient: float
+    description: str = ""
+    source: str = ""
+
+    @property
+    def num_cables(self) -> int:
+        """Number of cables m."""
+        return len(self.cables)
+
+    @property
+    def num_units(self) -> int:
+        """Total number of units N over all sections."""
+        return sum(s.units for s in self.sections)
+
+    @property
+    def length(self) -> float:
+        """Total backbone length (m)."""
+        return sum(s.length for s in self.sections)
+
+    @cached_property
+    def cable_radii(self) -> FloatArray:
+        """d_i, shape (m,) (m)."""
+        return _frozen([c.radius for c in self.cables])
+
+    @cached_property
+    def cable_angles(self) -> FloatArray:
+        """β_i, shape (m,) (rad)."""
+        return _frozen([c.angle for c in self.cables])
+
+    @cached_property
+    def unit_lengths(self) -> FloatArray:
+        """Length of every unit from the base, shape (N,) (m)."""
+        return _frozen(np.concatenate([np.full(s.units, s.unit_length) for s in self.sections]))
+
+    @cached_property
+    def unit_section(self) -> tuple[int, ...]:
+        """Section index of every unit, length N."""
+        return tuple(i for i, s in enumerate(self.sections) for _ in range(s.units))
+
+    @cached_property
+    def cable_end_unit(self) -> tuple[int, ...]:
+        """Number of units each cable passes through (it is attached on top of the last one)."""
+        ends = np.cumsum([s.units for s in self.sections])
+        return tuple(int(ends[c.section]) for c in self.cables)
+
+    @cached_property
+    def routing(self) -> FloatArray:
+        """Shape (m, N): 1 where cable i runs along unit k, else 0."""
+        out = np.zeros((self.num_cables, self.num_units))
+        for i, end in enumerate(self.cable_end_unit):
+            out[i, :end] = 1.0
+        return _frozen(out)
+
+    def section_frames(self, kappa: ArrayLike, phi: ArrayLike) -> kinematics.Frame:
+        """Tip frame of every section for piecewise constant curvature.
+
+        Parameters
+        ----------
+        kappa, phi : array_like, shape (..., n_sections)
+            Curvature (1/m) and bending-plane angle (rad) of each section (φ in the section's own
+            base frame).
+
+        Returns
+        -------
+        Frame
+            ``position (..., n_sections, 3)``, ``rotation (..., n_sections, 3, 3)`` in the robot's
+            base frame.
+        """
+        lengths = np.array([s.length for s in self.sections])
+        return kinematics.chain_frames(kappa, phi, lengths)
+
+    def cable_lengths(
+        self, kappa: ArrayLike, phi: ArrayLike, *, routing: str = "disks"
+    ) -> FloatArray:
+        """Cable lengths from the base disk to each cable's attachment disk.
+
+        Parameters
+        ----------
+        kappa, phi : array_like, shape (..., n_sections)
+            Arc parameters of each section (1/m, rad).
+        routing : {"disks", "continuous"}
+            Straight chords between the robot's disks, or the continuous offset curve.
+
+        Returns
+        -------
+        ndarray, shape (..., m)
+            Lengths (m).
+        """
+        if routing not in ("disks", "continuous"):
+            raise ValueError(f"routing must be 'disks' or 'continuous', got {routing!r}")
+        k = np.asarray(kappa, dtype=np.float64)
+        p = np.asarray(phi, dtype=np.float64)
+        per_section = []
+        for j, sec in enumerate(self.sections):
+            per_section.append(
+                kinematics.cable_lengths(
+                    k[..., j],
+                    p[..., j],
+                    sec.length,
+                    radius=self.cable_radii,
+                    angles=self.cable_angles,
+                    disks=sec.units if routing == "disks" else None,
+                )
+            )
+        stacked = np.stack(per_section, axis=-1)
+        mask = np.array(
+            [
+                [1.0 if j <= c.section else 0.0 for j in range(len(self.sections))]
+                for c in self.cables
+            ]
+        )
+        out: FloatArray = (stacked * mask).sum(axis=-1)
+        return out
+
+    def frictionless_curvature(self, tensions: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Curvature and bending plane of every unit without friction (every unit of a cable
+        carries its base tension).
+
+        Parameters
+        ----------
+        tensions : array_like, shape (..., m)
+            Cable tensions (N), ≥ 0.
+
+        Returns
+        -------
+        kappa, phi : ndarray, shape (..., N)
+            Per-unit curvature (1/m) and bending-plane angle (rad).
+        """
+        from cablerobot.continuum import friction
+
+        t = np.asarray(tensions, dtype=np.float64)[..., :, None] * self.routing
+        return friction.unit_curvature(
+            t,
+            radii=self.cable_radii,
+            angles=self.cable_angles,
+            bending_stiffness=self.rod.bending_stiffness,
+        )
+
+    def statics(
+        self,
+        tensions: ArrayLike,
+        *,
+        motion: ArrayLike = 1.0,
+        friction_coefficient: float | None = None,
+    ) -> UnitStatics:
+        """Per-unit statics with capstan friction for base tensions; see
+        :func:`cablerobot.continuum.friction.solve_statics`. ``friction_coefficient`` defaults to
+        the robot's μ."""
+        from cablerobot.continuum import friction
+
+        mu = self.friction_coefficient if friction_coefficient is None else friction_coefficient
+        return friction.solve_statics(self, tensions, motion=motion, friction_coefficient=mu)
+
+    def cosserat(
+        self,
+        tensions: ArrayLike,
+        *,
+        tip_force: ArrayLike = (0.0, 0.0, 0.0),
+        tip_moment: ArrayLike = (0.0, 0.0, 0.0),
+        steps_per_unit: int = 2,
+    ) -> CosseratSolution:
+        """Cosserat-rod statics of the robot (frictionless tendons); see
+        :func:`cablerobot.continuum.cosserat.solve_robot`."""
+        from cablerobot.continuum import cosserat
+
+        return cosserat.solve_robot(
+            self,
+            tensions,
+            tip_force=tip_force,
+            tip_moment=tip_moment,
+            steps_per_unit=steps_per_unit,
+        )
+
+    def summary(self) -> str:
+        """A readable multi-line description (what ``cablerobot info`` prints)."""
+        r = self.rod
+        lines = [
+            f"{self.name} — cable-driven continuum robot ({self.source or 'built in code'})",
+            f"  sections: {len(self.sections)}, units: {self.num_units}, backbone length "
+            f"{self.length:.4g} m, cables: {self.num_cables}, friction coefficient μ = "
+            f"{self.friction_coefficient:g}",
+            f"  rod: E = {r.youngs_modulus:.4g} Pa, ν = {r.poisson_ratio:g}, diameter "
+            f"{r.diameter * 1e3:.4g} mm, EI = {r.bending_stiffness:.4g} N·m², EA = "
+            f"{r.axial_stiffness:.4g} N",
+            f"  disks: diameter {self.disks.outer_diameter * 1e3:.4g} mm, holes "
+            f"{self.disks.hole_diameter * 1e3:.4g} mm, thickness "
+            f"{self.disks.thickness * 1e3:.4g} mm",
+            f"  {'section':>10} {'units':>6} {'unit length (m)':>16} {'length (m)':>11}",
+        ]
+        for s in self.sections:
+            lines.append(f"  {s.name:>10} {s.units:>6} {s.unit_length:16.4g} {s.length:11.4g}")
+        lines.append(
+            f"  {'cable':>10} {'radius (m)':>11} {'angle (rad)':>12} {'angle (deg)':>12} "
+            f"{'ends at':>10}"
+        )
+        for c in self.cables:
+            lines.append(
+                f"  {c.name:>10} {c.radius:11.4g} {c.angle:12.6f} {math.degrees(c.angle):12.2f} "
+                f"{self.sections[c.section].name:>10}"
+            )
+        if self.description:
+            lines.append(f"  {self.description}")
+        return "\n".join(lines)

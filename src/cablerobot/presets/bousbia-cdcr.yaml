@@ -1,0 +1,46 @@
+# Single-section cable-driven continuum robot of Bousbia et al., ICEE 2022: a flexible plastic rod
+# with rigid plastic spacer disks, bent by three cables at 120 degrees. All values in SI units
+# (m, rad, Pa, N). The study gives no dimensions (REFERENCE.md section 4): every value below is our
+# choice, with its reasoning.
+kind: continuum
+name: bousbia-cdcr
+description: >
+  Bousbia et al. (ICEE 2022) single-section CDCR: nylon (PA12) rod, 3D-printed PLA disks, three
+  Dyneema cables at 120 degrees. Dimensions chosen by cablerobot (the study gives none): 0.4 m long,
+  20 units, 4 mm rod, 40 mm disks, cables at 15 mm, mu = 0.25.
+
+rod:
+  # PA12 nylon rod: E ~ 1.6-1.8 GPa (extruded PA12 data sheets), nu ~ 0.4. A nylon rod is the
+  # usual "plastic" backbone that takes large elastic bends without creep failure.
+  youngs_modulus: 1.7e+9  # (YAML needs the + to read a number)
+  poisson_ratio: 0.4
+  # 4 mm diameter: EI = 1.7e9 * pi * 0.004^4 / 64 = 0.0214 N m^2, the same order as the 0.0102 N m^2
+  # of the 0.2 m reference section (REFERENCE.md section 4), twice stiffer for twice the length.
+  diameter: 0.004
+
+disks:
+  # 40 mm PLA disks, 3 mm thick (3D printed), 1.5 mm holes for a 1 mm Dyneema cable.
+  outer_diameter: 0.040
+  hole_diameter: 0.0015
+  thickness: 0.003
+
+sections:
+  # One section (the study's "single section CDCR"). 0.4 m and 20 units: twice the 0.2 m,
+  # 10-disk reference of REFERENCE.md section 4. A longer robot makes the cables turn by a larger
+  # total angle at the holes, so friction moves the tip further: with 0.2 m the friction effect is
+  # ~ 10 mm, the study reports up to 150 mm (our choice to reach that order of magnitude).
+  - name: "1"
+    units: 20
+    unit_length: 0.020
+
+cables:
+  # Three cables at 120 degrees (the study), 15 mm from the backbone (inside the 40 mm disks),
+  # attached to the last disk. Angles in rad: 0, 2 pi / 3, 4 pi / 3.
+  - {name: "1", radius: 0.015, angle: 0.0, section: 1}
+  - {name: "2", radius: 0.015, angle: 2.0943951023931953, section: 1}
+  - {name: "3", radius: 0.015, angle: 4.1887902047863905, section: 1}
+
+friction:
+  # Dyneema (UHMWPE) cable sliding in printed-PLA holes: polymer-on-polymer dry friction is
+  # ~ 0.2-0.3; 0.25 is our mid value (the study gives none).
+  coefficient: 0.25
