@@ -22,6 +22,7 @@ from cablerobot.errors import CableRobotError
 #: Modules that add commands to the ``cablerobot`` group (each defines ``register(group)``).
 COMMAND_MODULES = [
     "cablerobot.cli.parallel",
+    "cablerobot.cli.continuum",
     "cablerobot.cli.reproduce",
     "cablerobot.cli.demo",
 ]

@@ -22,8 +22,8 @@ Boundary conditions: ``p(0) = 0``, ``R(0) = I``; at the tip
 (F, L the external tip force and moment in the base frame); where a tendon ends inside the robot
 the strains jump by ``K_se⁻¹ τ p^b/|p^b|`` and ``K_bt⁻¹ τ r̂ p^b/|p^b|``.
 
-Shooting: the unknowns are ``v(0), u(0)``; the tip residual (made dimensionless by the
-stiffnesses and the length) is driven to zero by ``scipy.optimize.root`` (MINPACK's hybrid
+Shooting: the unknowns are ``v(0), u(0)`` (scaled to the base force in units of EI/L² and the
+base curvature times L); the tip residual (force and moment errors in units of EI/L² and EI/L) is driven to zero by ``scipy.optimize.root`` (MINPACK's hybrid
 method) with a Jacobian from forward differences. The integration is a fixed-step classical
 Runge–Kutta scheme over a batch of shots (the 7 shots of one Jacobian together), compiled with
 numba (:mod:`~cablerobot.continuum._rod_kernel`). The default starting point is the frictionless constant-curvature solution.
@@ -97,8 +97,12 @@ class CosseratSolution:
         v(σ) and u(σ) in the body frame (1, 1/m); at a tendon end the value after the jump.
     tendon_lengths : ndarray, shape (m,)
         Length of every tendon from the base to its end (m), ``∫ |p_i^b| dσ``.
+    unknowns : ndarray, shape (6,)
+        The solved scaled shooting unknowns (base force · L²/EI, base curvature · L), usable as
+        the ``guess`` of a nearby solve.
     residual : float
-        Final shooting residual (dimensionless).
+        Final shooting residual (dimensionless: tip force error in units of EI/L², moment
+        error in units of EI/L).
     iterations : int
         Residual evaluations used by the root finder.
     """
@@ -109,6 +113,7 @@ class CosseratSolution:
     shear_strain: FloatArray
     curvature: FloatArray
     tendon_lengths: FloatArray
+    unknowns: FloatArray
     residual: float
     iterations: int
 
@@ -214,29 +219,82 @@ def _tip_residual(
     moment_body = np.einsum("bji,j->bi", rot, tip_moment) - np.cross(r[None], f).sum(axis=1)
     strain = v.copy()
     strain[:, 2] -= 1.0
-    res_v = strain - force_body / integ.kse
-    res_u = (u - moment_body / integ.kbt) * rod.length
+    force_scale = rod.length**2 / rod.bending_stiffness
+    res_v = (integ.kse * strain - force_body) * force_scale
+    res_u = (integ.kbt * u - moment_body) * (rod.length / rod.bending_stiffness)
     return np.concatenate([res_v, res_u], axis=1)
 
 
-def _initial_state(x: FloatArray) -> FloatArray:
-    """Base states ``(B, 18)`` from shooting unknowns ``(B, 6) = [v(0), u(0)]``."""
-    y = np.zeros((x.shape[0], 18))
+def _initial_state(rod: TendonRod, z: FloatArray) -> FloatArray:
+    """Base states ``(B, 18)`` from the scaled shooting unknowns ``z (B, 6)``.
+
+    ``z[:3] = K_se (v(0) − v*) L² / EI`` (the base's internal force in units of EI/L²) and
+    ``z[3:] = u(0) L``: unknowns and residuals of order one, so the Jacobian is well scaled
+    although shear and extension are 10⁵ times stiffer than bending.
+    """
+    kse = np.array([rod.shear_stiffness, rod.shear_stiffness, rod.axial_stiffness])
+    y = np.zeros((z.shape[0], 18))
     y[:, 3:12] = np.eye(3).reshape(9)
-    y[:, 12:18] = x
+    y[:, 12:15] = z[:, :3] * (rod.bending_stiffness / rod.length**2) / kse
+    y[:, 14] += 1.0
+    y[:, 15:18] = z[:, 3:] / rod.length
     return y
 
 
 def constant_curvature_guess(rod: TendonRod, tensions: FloatArray) -> FloatArray:
-    """Shooting unknowns ``[v(0), u(0)]`` of the frictionless, unloaded solution, shape (6,)."""
+    """Scaled shooting unknowns (see :func:`_initial_state`) of the frictionless, unloaded
+    solution, shape (6,): base force ``−Σ τ ẑ`` and curvature ``Σ τ (ẑ × r_i) / EI``."""
     f = np.zeros(3)
     m = np.zeros(3)
     for i, tau in enumerate(tensions):
-        f[2] += tau
-        m += tau * np.cross(rod.tendon_offsets[i], [0.0, 0.0, 1.0])
-    kse = np.array([rod.shear_stiffness, rod.shear_stiffness, rod.axial_stiffness])
+        f[2] -= tau
+        m -= tau * np.cross(rod.tendon_offsets[i], [0.0, 0.0, 1.0])
     kbt = np.array([rod.bending_stiffness, rod.bending_stiffness, rod.torsional_stiffness])
-    return np.concatenate([np.array([0.0, 0.0, 1.0]) - f / kse, -m / kbt])
+    return np.concatenate([f * rod.length**2 / rod.bending_stiffness, m / kbt * rod.length])
+
+
+def _shoot(
+    rod: TendonRod,
+    tau: FloatArray,
+    steps: tuple[int, ...],
+    force: FloatArray,
+    moment: FloatArray,
+    x0: FloatArray,
+) -> tuple[FloatArray, int, str]:
+    """One root-finding run from ``x0``; returns the unknowns, evaluations and message."""
+    integ = _Integrator(rod, tau, steps)
+    eps = 1e-7
+
+    def fun(x: FloatArray) -> FloatArray:
+        y, _, _ = integ.integrate(_initial_state(rod, x[None]))
+        res: FloatArray = _tip_residual(integ, y, force, moment)[0]
+        return res
+
+    def jac(x: FloatArray) -> FloatArray:
+        step = eps * np.maximum(1.0, np.abs(x))
+        shots = np.vstack([x, x + np.diag(step)])
+        y, _, _ = integ.integrate(_initial_state(rod, shots))
+        res = _tip_residual(integ, y, force, moment)
+        out: FloatArray = ((res[1:] - res[0]) / step[:, None]).T
+        return out
+
+    sol = root(fun, x0, jac=jac, method="hybr", options={"xtol": 1e-14})
+    evaluations = int(sol.nfev) + int(getattr(sol, "njev", 0))
+    return np.asarray(sol.x, dtype=np.float64), evaluations, str(sol.message)
+
+
+def _converged(
+    rod: TendonRod,
+    tau: FloatArray,
+    steps: tuple[int, ...],
+    force: FloatArray,
+    moment: FloatArray,
+    x: FloatArray,
+    tolerance: float,
+) -> bool:
+    integ = _Integrator(rod, tau, steps)
+    y, _, _ = integ.integrate(_initial_state(rod, x[None]))
+    return bool(np.max(np.abs(_tip_residual(integ, y, force, moment))) <= tolerance)
 
 
 def solve(
@@ -262,7 +320,8 @@ def solve(
     steps : int or tuple of int
         RK4 steps per section (one value for all or one per section).
     guess : array_like, shape (6,), optional
-        Starting ``[v(0), u(0)]``; default the constant-curvature solution.
+        Starting scaled unknowns (``CosseratSolution.unknowns`` of a nearby solution, for warm
+        starts along a path); default the constant-curvature solution.
     tolerance : float
         Largest accepted final residual (dimensionless).
 
@@ -284,32 +343,24 @@ def solve(
     per = (steps,) * nsec if isinstance(steps, int) else tuple(steps)
     if len(per) != nsec or min(per) < 1:
         raise ValueError(f"steps must be >= 1 per section ({nsec} sections), got {steps}")
-    integ = _Integrator(rod, tau, per)
     x0 = constant_curvature_guess(rod, tau) if guess is None else np.asarray(guess, float)
-    scale = np.array([1.0, 1.0, 1.0, *(np.full(3, 1.0 / rod.length))])
-    eps = 1e-7
-
-    def fun(x: FloatArray) -> FloatArray:
-        y, _, _ = integ.integrate(_initial_state(x[None]))
-        res: FloatArray = _tip_residual(integ, y, force, moment)[0]
-        return res
-
-    def jac(x: FloatArray) -> FloatArray:
-        shots = np.vstack([x, x + np.diag(eps * scale)])
-        y, _, _ = integ.integrate(_initial_state(shots))
-        res = _tip_residual(integ, y, force, moment)
-        out: FloatArray = ((res[1:] - res[0]) / (eps * scale)[:, None]).T
-        return out
-
-    sol = root(fun, x0, jac=jac, method="hybr", options={"xtol": 1e-14})
-    x = np.asarray(sol.x)
-    y, states, lengths = integ.integrate(_initial_state(x[None]))
+    x, evaluations, message = _shoot(rod, tau, per, force, moment, x0)
+    if not _converged(rod, tau, per, force, moment, x, tolerance) and guess is None:
+        # Large loads: continuation from the unloaded rod in growing numbers of load steps.
+        for count in (4, 16):
+            x = constant_curvature_guess(rod, np.zeros_like(tau))
+            for frac in np.arange(1, count + 1) / count:
+                x, n, message = _shoot(rod, frac * tau, per, frac * force, frac * moment, x)
+                evaluations += n
+            if _converged(rod, tau, per, force, moment, x, tolerance):
+                break
+    integ = _Integrator(rod, tau, per)
+    y, states, lengths = integ.integrate(_initial_state(rod, x[None]))
     residual = float(np.max(np.abs(_tip_residual(integ, y, force, moment))))
-    evaluations = int(sol.nfev) + int(getattr(sol, "njev", 0))
     if not residual <= tolerance:
         raise ConvergenceError(
             f"Cosserat shooting did not converge: residual {residual:.3g} > {tolerance:g} "
-            f"({sol.message})",
+            f"({message})",
             residual=residual,
             iterations=evaluations,
         )
@@ -320,6 +371,7 @@ def solve(
         shear_strain=states[:, 12:15],
         curvature=states[:, 15:18],
         tendon_lengths=lengths[0],
+        unknowns=x,
         residual=residual,
         iterations=evaluations,
     )

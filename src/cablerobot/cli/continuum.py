@@ -1,0 +1,294 @@
+"""Commands on continuum robots: the ``cc`` group (constant curvature, statics, Cosserat rod).
+
+``cablerobot cc ik --point X Y Z``, ``cc fk --kappa K --phi P --length S``,
+``cc cables --kappa K --phi P --length S --radius D --angles B1 B2 … [--disks N]``,
+``cc statics ROBOT --tensions T1 … Tm`` and ``cc cosserat ROBOT --tensions T1 … Tm``.
+Metres, radians (``--degrees`` switches the typed angles), newtons; ``--json`` prints JSON.
+"""
+
+from __future__ import annotations
+
+import math
+
+import click
+import numpy as np
+
+from cablerobot.cli.common import degrees_option, echo_json, json_option
+from cablerobot.cli.varargs import VariadicOption, parse_floats
+from cablerobot.continuum import kinematics
+from cablerobot.continuum.robot import ContinuumRobot
+from cablerobot.errors import RobotFileError
+from cablerobot.robotfile import load_robot
+
+
+def continuum_robot(source: str) -> ContinuumRobot:
+    """Load the ROBOT argument of a continuum command (errors reach the user as one line)."""
+    robot = load_robot(source)
+    if not isinstance(robot, ContinuumRobot):
+        from cablerobot.errors import Problem
+
+        raise RobotFileError(
+            source, [Problem("kind", "expected a continuum robot (kind: continuum)")]
+        )
+    return robot
+
+
+def _angle(value: float, degrees: bool) -> float:
+    return math.radians(value) if degrees else value
+
+
+@click.group()
+def cc() -> None:
+    """Cable-driven continuum robots: constant-curvature kinematics, statics, Cosserat rod."""
+
+
+@cc.command("ik")
+@click.option(
+    "--point",
+    nargs=3,
+    type=float,
+    required=True,
+    metavar="X Y Z",
+    help="Tip position in the section's base frame (m).",
+)
+@click.option(
+    "--length",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="Backbone length L (m): also check that an inextensible backbone reaches the point.",
+)
+@click.option(
+    "--tolerance",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=kinematics.REACH_TOLERANCE,
+    show_default=True,
+    help="Largest accepted |s − L| (m) with --length.",
+)
+@degrees_option
+@json_option
+def ik(
+    point: tuple[float, float, float],
+    length: float | None,
+    tolerance: float,
+    degrees: bool,
+    as_json: bool,
+) -> None:
+    """Inverse constant-curvature kinematics (eq. 2–4): arc parameters of a tip point."""
+    if length is None:
+        arc = kinematics.inverse_point(np.array(point))
+    else:
+        arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
+    theta, phi = float(arc.theta), float(arc.phi)
+    if degrees:
+        theta, phi = math.degrees(theta), math.degrees(phi)
+    if as_json:
+        echo_json({"kappa": arc.kappa, "theta": theta, "phi": phi, "arc_length": arc.arc_length})
+        return
+    unit = "deg" if degrees else "rad"
+    click.echo(f"kappa: {float(arc.kappa):.9g} 1/m")
+    click.echo(f"theta: {theta:.9g} {unit}")
+    click.echo(f"phi: {phi:.9g} {unit}")
+    click.echo(f"arc_length: {float(arc.arc_length):.9g} m")
+
+
+_kappa_option = click.option("--kappa", type=float, required=True, help="Curvature κ (1/m).")
+_phi_option = click.option(
+    "--phi", type=float, required=True, help="Bending-plane angle φ (rad, or deg with --degrees)."
+)
+_length_option = click.option(
+    "--length",
+    type=click.FloatRange(min=0.0),
+    required=True,
+    help="Arc length s (m).",
+)
+
+
+@cc.command("fk")
+@_kappa_option
+@_phi_option
+@_length_option
+@degrees_option
+@json_option
+def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) -> None:
+    """Forward constant-curvature kinematics: tip position and rotation of an arc."""
+    frame = kinematics.arc_frame(kappa, _angle(phi, degrees), length)
+    if as_json:
+        echo_json({"tip": frame.position, "rotation": frame.rotation})
+        return
+    click.echo(f"tip: {np.array2string(frame.position, precision=9)} m")
+    click.echo("rotation:")
+    for row in frame.rotation:
+        click.echo(f"  {np.array2string(row, precision=9)}")
+
+
+@cc.command("cables")
+@_kappa_option
+@_phi_option
+@_length_option
+@click.option(
+    "--radius",
+    type=click.FloatRange(min=0.0, min_open=True),
+    required=True,
+    help="Distance d of the cables from the backbone (m).",
+)
+@click.option(
+    "--angles",
+    cls=VariadicOption,
+    required=True,
+    metavar="B1 … Bm",
+    help="Angle β of each cable around the backbone (rad, or deg with --degrees).",
+)
+@click.option(
+    "--disks",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Number of spacer disks (units) for straight chords between holes; default continuous.",
+)
+@degrees_option
+@json_option
+def cables(
+    kappa: float,
+    phi: float,
+    length: float,
+    radius: float,
+    angles: tuple[str, ...],
+    disks: int | None,
+    degrees: bool,
+    as_json: bool,
+) -> None:
+    """Cable lengths over a constant-curvature section (continuous or discrete-disk routing)."""
+    beta = np.array([_angle(b, degrees) for b in parse_floats(angles, "--angles")])
+    lengths = kinematics.cable_lengths(
+        kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
+    )
+    if as_json:
+        echo_json({"lengths": lengths})
+        return
+    routing = "continuous routing" if disks is None else f"{disks} disks"
+    click.echo(f"cable lengths ({routing}):")
+    for i, (b, ell) in enumerate(zip(beta, lengths, strict=True)):
+        click.echo(f"  {i + 1}: beta {b:.6f} rad  length {ell:.9f} m")
+
+
+_tensions_option = click.option(
+    "--tensions",
+    cls=VariadicOption,
+    required=True,
+    metavar="T1 … Tm",
+    help="Cable tensions at the base (N), one per cable.",
+)
+
+
+def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
+    t = np.array(parse_floats(values, "--tensions"))
+    if t.size != robot.num_cables:
+        raise click.BadParameter(
+            f"got {t.size} tensions; {robot.name} has {robot.num_cables} cables",
+            param_hint="--tensions",
+        )
+    if np.any(t < 0.0):
+        raise click.BadParameter(
+            "tensions must be >= 0 N (cables only pull)", param_hint="--tensions"
+        )
+    return t
+
+
+@cc.command("statics")
+@click.argument("robot")
+@_tensions_option
+@click.option(
+    "--mu",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Friction coefficient; default the robot's (0: frictionless).",
+)
+@click.option(
+    "--releasing",
+    is_flag=True,
+    help="Cables slide away from the base (friction raises the tension distally); default pulling.",
+)
+@json_option
+def statics(
+    robot: str, tensions: tuple[str, ...], mu: float | None, releasing: bool, as_json: bool
+) -> None:
+    """Per-unit statics with capstan friction: tip and per-unit curvature for base tensions."""
+    r = continuum_robot(robot)
+    t = _tensions(r, tensions)
+    result = r.statics(t, motion=-1.0 if releasing else 1.0, friction_coefficient=mu)
+    used = r.friction_coefficient if mu is None else mu
+    if as_json:
+        echo_json(
+            {
+                "tip": result.tip_position,
+                "rotation": result.tip_rotation,
+                "kappa": result.kappa,
+                "phi": result.phi,
+                "unit_tensions": result.unit_tensions,
+                "friction_coefficient": used,
+                "motion": "releasing" if releasing else "pulling",
+            }
+        )
+        return
+    motion = "releasing" if releasing else "pulling"
+    click.echo(f"{r.name}: tensions {t.tolist()} N, mu = {used:g}, {motion}")
+    click.echo(f"tip: {np.array2string(result.tip_position, precision=6)} m")
+    click.echo(f"total bending angle: {float(result.theta.sum()):.6f} rad")
+    click.echo(f"{'unit':>5} {'kappa (1/m)':>12} {'phi (rad)':>10} tensions (N)")
+    for k in range(r.num_units):
+        tk = np.array2string(result.unit_tensions[:, k], precision=4)
+        click.echo(f"{k + 1:>5} {result.kappa[k]:12.6f} {result.phi[k]:10.6f} {tk}")
+
+
+@cc.command("cosserat")
+@click.argument("robot")
+@_tensions_option
+@click.option(
+    "--tip-force",
+    nargs=3,
+    type=float,
+    default=(0.0, 0.0, 0.0),
+    metavar="FX FY FZ",
+    help="External force on the tip, base frame (N).",
+)
+@click.option(
+    "--tip-moment",
+    nargs=3,
+    type=float,
+    default=(0.0, 0.0, 0.0),
+    metavar="MX MY MZ",
+    help="External moment on the tip, base frame (N·m).",
+)
+@json_option
+def cosserat_command(
+    robot: str,
+    tensions: tuple[str, ...],
+    tip_force: tuple[float, float, float],
+    tip_moment: tuple[float, float, float],
+    as_json: bool,
+) -> None:
+    """Cosserat-rod statics (Rucker & Webster 2011, frictionless tendons) by shooting."""
+    r = continuum_robot(robot)
+    t = _tensions(r, tensions)
+    sol = r.cosserat(t, tip_force=tip_force, tip_moment=tip_moment)
+    if as_json:
+        echo_json(
+            {
+                "tip": sol.tip_position,
+                "rotation": sol.tip_rotation,
+                "tendon_lengths": sol.tendon_lengths,
+                "residual": sol.residual,
+            }
+        )
+        return
+    click.echo(f"{r.name}: tensions {t.tolist()} N")
+    click.echo(f"tip: {np.array2string(sol.tip_position, precision=6)} m")
+    click.echo(f"tendon lengths: {np.array2string(sol.tendon_lengths, precision=6)} m")
+    click.echo(f"shooting residual: {sol.residual:.2e}")
+
+
+cosserat_command.name = "cosserat"
+
+
+def register(group: click.Group) -> None:
+    """Add the ``cc`` group to the ``cablerobot`` group."""
+    group.add_command(cc)
