@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import click
 
@@ -19,11 +20,12 @@ def command(out: str) -> None:
     """Bousbia et al., ICEE 2022: IKM/FKM check, constant curvature vs Cosserat, friction."""
     from cablerobot.continuum import reproduce
 
-    with click.progressbar(
+    bar: Any = click.progressbar(
         length=reproduce.PROGRESS_TOTAL,
         label="continuum study",
         file=click.get_text_stream("stderr"),
-    ) as bar:
+    )
+    with bar:
 
         def advance(steps: int) -> None:
             bar.update(steps)
