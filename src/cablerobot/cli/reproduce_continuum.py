@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+import sys
 
 import click
 
@@ -20,12 +20,9 @@ def command(out: str) -> None:
     """Bousbia et al., ICEE 2022: IKM/FKM check, constant curvature vs Cosserat, friction."""
     from cablerobot.continuum import reproduce
 
-    bar: Any = click.progressbar(
-        length=reproduce.PROGRESS_TOTAL,
-        label="continuum study",
-        file=click.get_text_stream("stderr"),
-    )
-    with bar:
+    with click.progressbar(
+        length=reproduce.PROGRESS_TOTAL, label="continuum study", file=sys.stderr
+    ) as bar:
 
         def advance(steps: int) -> None:
             bar.update(steps)
