@@ -46,7 +46,7 @@ if TYPE_CHECKING:
     from cablerobot.continuum.robot import ContinuumRobot
 
 #: Default tolerance of the shooting residual (dimensionless strain units).
-TOLERANCE = 1e-10
+TOLERANCE = 1e-8
 
 
 @dataclass(frozen=True)
@@ -345,7 +345,10 @@ def solve(
         raise ValueError(f"steps must be >= 1 per section ({nsec} sections), got {steps}")
     x0 = constant_curvature_guess(rod, tau) if guess is None else np.asarray(guess, float)
     x, evaluations, message = _shoot(rod, tau, per, force, moment, x0)
-    if not _converged(rod, tau, per, force, moment, x, tolerance) and guess is None:
+    if not _converged(rod, tau, per, force, moment, x, tolerance) and guess is not None:
+        x, n, message = _shoot(rod, tau, per, force, moment, constant_curvature_guess(rod, tau))
+        evaluations += n
+    if not _converged(rod, tau, per, force, moment, x, tolerance):
         # Large loads: continuation from the unloaded rod in growing numbers of load steps.
         for count in (4, 16):
             x = constant_curvature_guess(rod, np.zeros_like(tau))

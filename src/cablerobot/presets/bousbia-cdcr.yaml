@@ -15,7 +15,8 @@ rod:
   youngs_modulus: 1.7e+9  # (YAML needs the + to read a number)
   poisson_ratio: 0.4
   # 4 mm diameter: EI = 1.7e9 * pi * 0.004^4 / 64 = 0.0214 N m^2, the same order as the 0.0102 N m^2
-  # of the 0.2 m reference section (REFERENCE.md section 4), twice stiffer for twice the length.
+  # of the 0.2 m reference section (REFERENCE.md section 4); a 180-degree bend of the 0.5 m robot
+  # then needs pi EI / (L d) = 9 N on one cable, well within a 1 mm Dyneema line.
   diameter: 0.004
 
 disks:
@@ -25,12 +26,14 @@ disks:
   thickness: 0.003
 
 sections:
-  # One section (the study's "single section CDCR"). 0.4 m and 20 units: twice the 0.2 m,
-  # 10-disk reference of REFERENCE.md section 4. A longer robot makes the cables turn by a larger
-  # total angle at the holes, so friction moves the tip further: with 0.2 m the friction effect is
-  # ~ 10 mm, the study reports up to 150 mm (our choice to reach that order of magnitude).
+  # One section (the study's "single section CDCR"), 25 units of 20 mm = 0.5 m: the 20 mm disk
+  # pitch of the 0.2 m, 10-disk reference of REFERENCE.md section 4, but 2.5 times longer. The
+  # friction effect grows with the robot's length (the cables turn by the whole bending angle at
+  # the holes and the distal units see the lowest tension): with 0.2 m it is ~ 10 mm, the study
+  # reports up to 150 mm. With 0.5 m and mu = 0.3, pulling cable 1 until the frictionless robot
+  # bends by 180 degrees moves the tip by up to ~ 148 mm (`cablerobot reproduce continuum`).
   - name: "1"
-    units: 20
+    units: 25
     unit_length: 0.020
 
 cables:
@@ -42,5 +45,5 @@ cables:
 
 friction:
   # Dyneema (UHMWPE) cable sliding in printed-PLA holes: polymer-on-polymer dry friction is
-  # ~ 0.2-0.3; 0.25 is our mid value (the study gives none).
-  coefficient: 0.25
+  # ~ 0.2-0.3 (rough printed holes at the high end); we take 0.3 (the study gives none).
+  coefficient: 0.3
