@@ -6,8 +6,8 @@ kind: continuum
 name: bousbia-cdcr
 description: >
   Bousbia et al. (ICEE 2022) single-section CDCR: nylon (PA12) rod, 3D-printed PLA disks, three
-  Dyneema cables at 120 degrees. Dimensions chosen by cablerobot (the study gives none): 0.4 m long,
-  20 units, 4 mm rod, 40 mm disks, cables at 15 mm, mu = 0.25.
+  Dyneema cables at 120 degrees. Dimensions chosen by cablerobot (the study gives none): 0.5 m long,
+  25 units of 20 mm, 4 mm rod, 40 mm disks, cables at 15 mm, mu = 0.3.
 
 rod:
   # PA12 nylon rod: E ~ 1.6-1.8 GPa (extruded PA12 data sheets), nu ~ 0.4. A nylon rod is the
