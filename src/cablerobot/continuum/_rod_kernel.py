@@ -2,7 +2,9 @@
 :mod:`cablerobot.continuum.cosserat`: the right-hand side of Rucker & Webster's tendon-driven rod
 equations and a fixed-step RK4 integration over the sections, for a batch of shots.
 
-State layout of one shot, shape (18,): ``[p (3), R (9, row-major), v (3), u (3)]``.
+State layout of one shot, shape (18,): ``[p (3), R (9, row-major), e (3), u (3)]`` with
+``e = v − v*`` the shear/extension strain (stored instead of v so that a stiff rod's tiny strains
+keep full precision).
 Plain-Python functions are compiled once with ``numba.njit(cache=True)``; the typed wrappers at
 the bottom are what the rest of the package calls.
 """
@@ -60,13 +62,14 @@ def _rhs(
     dy: FloatArray,
 ) -> None:
     """Derivative ``dy (18,)`` of one state ``y (18,)`` (see the module docstring)."""
-    v0, v1, v2 = y[12], y[13], y[14]
+    e0, e1, e2 = y[12], y[13], y[14]
+    v0, v1, v2 = e0, e1, e2 + 1.0
     u0, u1, u2 = y[15], y[16], y[17]
     mat = np.zeros((6, 6))
     for i in range(3):
         mat[i, i] = kse[i]
         mat[3 + i, 3 + i] = kbt[i]
-    n0, n1, n2 = kse[0] * v0, kse[1] * v1, kse[2] * (v2 - 1.0)
+    n0, n1, n2 = kse[0] * e0, kse[1] * e1, kse[2] * e2
     m0, m1, m2 = kbt[0] * u0, kbt[1] * u1, kbt[2] * u2
     # c = -u × m - v × n ; d = -u × n
     c = np.empty(3)
@@ -145,7 +148,7 @@ def _rhs(
 
 def _speeds(y: FloatArray, offsets: FloatArray, active: FloatArray, out: FloatArray) -> None:
     """``|p_i^b|`` of the active tendons (0 for the others)."""
-    v0, v1, v2 = y[12], y[13], y[14]
+    v0, v1, v2 = y[12], y[13], y[14] + 1.0
     u0, u1, u2 = y[15], y[16], y[17]
     for t in range(offsets.shape[0]):
         if active[t] == 0.0:
@@ -223,7 +226,7 @@ def _integrate(
                     stored[row] = y
             if j < nsec - 1:
                 # strain jump where tendons end inside the robot
-                v0, v1, v2 = y[12], y[13], y[14]
+                v0, v1, v2 = y[12], y[13], y[14] + 1.0
                 u0, u1, u2 = y[15], y[16], y[17]
                 for t in range(m):
                     if ending[j, t] == 0.0:

@@ -210,15 +210,14 @@ def _tip_residual(
     rod = integ.rod
     batch = y.shape[0]
     rot = y[:, 3:12].reshape(batch, 3, 3)
-    v, u = y[:, 12:15], y[:, 15:18]
+    strain, u = y[:, 12:15], y[:, 15:18]
+    v = strain + np.array([0.0, 0.0, 1.0])
     idx = integ.last_ending
     r = integ.offsets[idx]
     pb = np.cross(u[:, None, :], r[None]) + v[:, None, :]
     f = integ.tensions[idx][None, :, None] * pb / np.linalg.norm(pb, axis=-1)[..., None]
     force_body = np.einsum("bji,j->bi", rot, tip_force) - f.sum(axis=1)
     moment_body = np.einsum("bji,j->bi", rot, tip_moment) - np.cross(r[None], f).sum(axis=1)
-    strain = v.copy()
-    strain[:, 2] -= 1.0
     force_scale = rod.length**2 / rod.bending_stiffness
     res_v = (integ.kse * strain - force_body) * force_scale
     res_u = (integ.kbt * u - moment_body) * (rod.length / rod.bending_stiffness)
@@ -236,7 +235,6 @@ def _initial_state(rod: TendonRod, z: FloatArray) -> FloatArray:
     y = np.zeros((z.shape[0], 18))
     y[:, 3:12] = np.eye(3).reshape(9)
     y[:, 12:15] = z[:, :3] * (rod.bending_stiffness / rod.length**2) / kse
-    y[:, 14] += 1.0
     y[:, 15:18] = z[:, 3:] / rod.length
     return y
 
@@ -371,7 +369,7 @@ def solve(
         arc_length=integ.arc_lengths(),
         positions=states[:, 0:3],
         rotations=states[:, 3:12].reshape(-1, 3, 3),
-        shear_strain=states[:, 12:15],
+        shear_strain=states[:, 12:15] + np.array([0.0, 0.0, 1.0]),
         curvature=states[:, 15:18],
         tendon_lengths=lengths[0],
         unknowns=x,

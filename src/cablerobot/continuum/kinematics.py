@@ -372,7 +372,9 @@ def arc_from_cable_lengths(
     """Inverse cable mapping: the constant-curvature arc that gives measured cable lengths.
 
     Solves the affine relations of the module docstring by linear least squares; the result is
-    exact when the lengths are consistent (always for three cables).
+    exact when the lengths are consistent (always for three cables). With n disks the chord
+    lengths determine θ uniquely for θ ≤ n·π (the bending angles a robot with n units reaches);
+    the returned θ is the one in [0, n·π].
 
     Parameters
     ----------

@@ -1,0 +1,207 @@
+"""The ``cc`` commands' contract and ``reproduce continuum``."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from cablerobot.cli import main
+from cablerobot.continuum import kinematics
+
+
+def run(*args: str) -> tuple[int, str, str]:
+    result = CliRunner().invoke(main, list(args))
+    return result.exit_code, result.stdout, result.stderr
+
+
+def run_json(*args: str) -> dict:
+    code, out, err = run(*args, "--json")
+    assert code == 0, err
+    return json.loads(out)
+
+
+def test_ik_contract_with_negative_coordinates():
+    doc = run_json("cc", "ik", "--point", "-0.05", "-0.02", "0.15")
+    assert set(doc) == {"kappa", "theta", "phi", "arc_length"}
+    arc = kinematics.inverse_point([-0.05, -0.02, 0.15])
+    assert doc["kappa"] == pytest.approx(float(arc.kappa), rel=1e-15)
+    assert doc["phi"] == pytest.approx(math.atan2(-0.02, -0.05), rel=1e-15)
+    tip = kinematics.arc_frame(doc["kappa"], doc["phi"], doc["arc_length"]).position
+    np.testing.assert_allclose(tip, [-0.05, -0.02, 0.15], atol=1e-15)
+
+
+def test_ik_reachability_check_is_one_error_line():
+    code, out, err = run("cc", "ik", "--point", "0", "0", "0.1", "--length", "0.2")
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("error: ") and "0.2" in err
+
+
+def test_fk_contract():
+    doc = run_json("cc", "fk", "--kappa", "-2.5", "--phi", "-0.4", "--length", "0.2")
+    assert set(doc) == {"tip", "rotation"}
+    frame = kinematics.arc_frame(-2.5, -0.4, 0.2)
+    np.testing.assert_allclose(doc["tip"], frame.position, rtol=1e-15)
+    assert np.array(doc["rotation"]).shape == (3, 3)
+    deg = run_json(
+        "cc",
+        "fk",
+        "--kappa",
+        "-2.5",
+        "--phi",
+        "-22.918311805232928",
+        "--length",
+        "0.2",
+        "--degrees",
+    )
+    np.testing.assert_allclose(deg["tip"], doc["tip"], atol=1e-15)
+
+
+def test_cables_contract_continuous_and_disks():
+    args = [
+        "cc",
+        "cables",
+        "--kappa",
+        "3",
+        "--phi",
+        "-0.5",
+        "--length",
+        "0.2",
+        "--radius",
+        "0.01",
+        "--angles",
+        "0",
+        "2.0943951023931953",
+        "-2.0943951023931953",
+    ]
+    cont = run_json(*args)
+    assert set(cont) == {"lengths"} and len(cont["lengths"]) == 3
+    beta = np.array([0, 2.0943951023931953, -2.0943951023931953])
+    expected = kinematics.cable_lengths(3, -0.5, 0.2, radius=0.01, angles=beta)
+    np.testing.assert_allclose(cont["lengths"], expected, rtol=1e-15)
+    disks = run_json(*args, "--disks", "10")
+    expected = kinematics.cable_lengths(3, -0.5, 0.2, radius=0.01, angles=beta, disks=10)
+    np.testing.assert_allclose(disks["lengths"], expected, rtol=1e-15)
+    five = run_json(
+        "cc",
+        "cables",
+        "--kappa",
+        "3",
+        "--phi",
+        "0",
+        "--length",
+        "0.2",
+        "--radius",
+        "0.01",
+        "--angles",
+        "0",
+        "72",
+        "144",
+        "-144",
+        "-72",
+        "--degrees",
+    )
+    assert len(five["lengths"]) == 5
+
+
+def test_bad_values_are_one_line_errors():
+    for args in (
+        [
+            "cc",
+            "cables",
+            "--kappa",
+            "3",
+            "--phi",
+            "0",
+            "--length",
+            "0.2",
+            "--radius",
+            "0.01",
+            "--angles",
+            "0",
+            "x",
+        ],
+        ["cc", "fk", "--kappa", "a", "--phi", "0", "--length", "0.2"],
+        ["cc", "statics", "bousbia-cdcr", "--tensions", "1", "2"],
+        ["cc", "statics", "caroca", "--tensions", "1", "2", "3"],
+        ["cc", "ik", "--point", "0", "0", "-1"],
+    ):
+        code, _out, err = run(*args)
+        assert code == 2, args
+        assert err.startswith("error: ") and err.count("\n") == 1, err
+
+
+def test_statics_and_cosserat_commands():
+    doc = run_json("cc", "statics", "bousbia-cdcr", "--tensions", "4", "0", "1")
+    assert len(doc["tip"]) == 3 and len(doc["kappa"]) == 25
+    assert doc["friction_coefficient"] == 0.3 and doc["motion"] == "pulling"
+    free = run_json("cc", "statics", "bousbia-cdcr", "--tensions", "4", "0", "1", "--mu", "0")
+    assert np.ptp(free["kappa"]) < 1e-12
+    rel = run_json("cc", "statics", "bousbia-cdcr", "--tensions", "4", "0", "1", "--releasing")
+    assert sum(rel["kappa"]) > sum(free["kappa"]) > sum(doc["kappa"])
+    cos = run_json(
+        "cc",
+        "cosserat",
+        "bousbia-cdcr",
+        "--tensions",
+        "4",
+        "0",
+        "1",
+        "--tip-force",
+        "0",
+        "0",
+        "-0.01",
+    )
+    assert cos["residual"] < 1e-8 and len(cos["tendon_lengths"]) == 3
+    code, out, _ = run("info", "bousbia-cdcr")
+    assert code == 0 and "continuum robot" in out
+
+
+def test_reproduce_continuum(tmp_path):
+    """`cablerobot reproduce continuum --out DIR`: metrics.json with the issue's keys and a
+    self-contained report.html (figures inline, nothing fetched)."""
+    out = tmp_path / "cc"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from cablerobot.cli import main; main()",
+            "reproduce",
+            "continuum",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    for group, keys in {
+        "ikm_fkm": [
+            "position_max_mm",
+            "bending_angle_max",
+            "orientation_angle_max",
+            "cable_length_max_mm",
+        ],
+        "cc_vs_cosserat": ["tip_max_mm"],
+        "friction": ["trajectory_max_difference_mm"],
+    }.items():
+        for key in keys:
+            assert isinstance(metrics[group][key], float)
+    # Bousbia 2022 section 5: within the published bounds, except the friction effect which
+    # depends on the dimensions (ours: 0.5 m, μ = 0.3, chosen to reach the study's order).
+    assert metrics["ikm_fkm"]["position_max_mm"] < 0.4
+    assert metrics["ikm_fkm"]["bending_angle_max"] < 0.01
+    assert metrics["ikm_fkm"]["orientation_angle_max"] < 2.8e-3
+    assert metrics["cc_vs_cosserat"]["pure_moment_tip_max_mm"] < 1e-4
+    assert 100.0 < metrics["friction"]["trajectory_max_difference_mm"] < 200.0
+    report = (out / "report.html").read_text()
+    assert report.count("data:image/png;base64,") == 6
+    assert "http://" not in report and "https://" not in report and "<script" not in report
+    assert "continuum study" in proc.stderr
