@@ -197,3 +197,17 @@ def test_chain_of_equal_units_is_one_arc_and_batched_matches_loop(rng):
     frames = cc.arc_frame(rng.uniform(0, 5, 40000), 0.3, 0.2)
     assert frames.position.shape == (40000, 3)
     np.testing.assert_allclose(frames.as_matrix()[123, :3, 3], frames.position[123], rtol=0, atol=0)
+
+
+def test_series_branch_is_exact_across_the_switch():
+    """Below SMALL the tip uses Taylor series; they agree with the cancellation-free closed forms
+    2 sin²(θ/2)/θ and sin θ/θ to rounding on both sides of the switch."""
+    theta = np.geomspace(1e-9, 1e-2, 400)
+    theta = np.concatenate([theta, [cc.SMALL * (1 - 1e-9), cc.SMALL * (1 + 1e-9)]])
+    s = 0.3
+    frame = cc.arc_frame(theta / s, 0.0, s)
+    np.testing.assert_allclose(
+        frame.position[:, 0], s * 2 * np.sin(theta / 2) ** 2 / theta, rtol=2e-15
+    )
+    np.testing.assert_allclose(frame.position[:, 2], s * np.sin(theta) / theta, rtol=5e-16)
+    np.testing.assert_allclose(frame.rotation[:, 0, 2], np.sin(theta), rtol=2e-15)

@@ -41,7 +41,9 @@ from cablerobot.spatial import FloatArray, as_float_array
 REACH_TOLERANCE = 1e-9
 
 #: Configurations processed at once by :func:`arc_frame` (keeps temporaries in cache).
-CHUNK = 16384
+CHUNK = 4096
+#: Below this |θ| (rad) the arc formulas use their Taylor series (no division by θ).
+SMALL = 1e-4
 
 
 class UnreachableError(CableRobotError, ValueError):
@@ -139,26 +141,45 @@ def arc_frame(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike) -> Frame:
 def _arc_kernel(
     k: FloatArray, p: FloatArray, s: FloatArray, pos: FloatArray, rot: FloatArray
 ) -> None:
-    """Fill ``pos (n, 3)`` and ``rot (n, 3, 3)`` for flat arrays of arc parameters."""
+    """Fill ``pos (n, 3)`` and ``rot (n, 3, 3)`` for flat arrays of arc parameters.
+
+    Uses the half angle only: ``sin θ = 2 sh ch``, ``1 − cos θ = 2 sh²`` (sh, ch = sin, cos of
+    θ/2), and for ``|θ| < SMALL`` the Taylor series of ``sin θ / θ`` and ``(1 − cos θ)/θ``
+    (truncation below 1e-22), so no division by a vanishing θ.
+    """
     theta = k * s
-    half = 0.5 * theta
+    sh = np.sin(0.5 * theta)
+    ch = np.cos(0.5 * theta)
     cp, sp = np.cos(p), np.sin(p)
-    ct, st = np.cos(theta), np.sin(theta)
-    # (1 - cos θ)/θ written without division: sin(θ/2) sinc(θ/2).
-    radial = s * np.sin(half) * _sinc(half)
+    vc = 2.0 * sh * sh  # 1 - cos θ
+    st = 2.0 * sh * ch  # sin θ
+    small = np.abs(theta) < SMALL
+    if np.any(small):
+        t2 = theta * theta
+        safe = np.where(small, 1.0, theta)
+        f_z = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, st / safe)
+        f_r = np.where(small, theta * (0.5 - t2 / 24.0 + t2 * t2 / 720.0), vc / safe)
+        radial = s * f_r
+        axial = s * f_z
+    else:
+        # θ = κ s ≠ 0 everywhere: (1 − cos θ)/θ · s = (1 − cos θ)/κ
+        inv_k = 1.0 / k
+        radial = vc * inv_k
+        axial = st * inv_k
     pos[:, 0] = cp * radial
     pos[:, 1] = sp * radial
-    pos[:, 2] = s * _sinc(theta)
-    vc = 1.0 - ct
-    rot[:, 0, 0] = 1.0 - cp * cp * vc
-    rot[:, 0, 1] = -cp * sp * vc
+    pos[:, 2] = axial
+    cpv = cp * vc
+    spv = sp * vc
+    rot[:, 0, 0] = 1.0 - cp * cpv
+    rot[:, 0, 1] = -sp * cpv
     rot[:, 0, 2] = cp * st
     rot[:, 1, 0] = rot[:, 0, 1]
-    rot[:, 1, 1] = 1.0 - sp * sp * vc
+    rot[:, 1, 1] = 1.0 - sp * spv
     rot[:, 1, 2] = sp * st
-    rot[:, 2, 0] = -cp * st
-    rot[:, 2, 1] = -sp * st
-    rot[:, 2, 2] = ct
+    rot[:, 2, 0] = -rot[:, 0, 2]
+    rot[:, 2, 1] = -rot[:, 1, 2]
+    rot[:, 2, 2] = 1.0 - vc
 
 
 def arc_points(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike, samples: int) -> FloatArray:

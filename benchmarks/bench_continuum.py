@@ -1,0 +1,199 @@
+"""Continuum-robot benchmarks: batched constant-curvature kinematics and one Cosserat solve.
+
+* Constant-curvature forward kinematics (tip position and rotation) of 2 million random arcs with
+  :func:`cablerobot.continuum.kinematics.arc_frame`, against a straightforward per-configuration
+  loop (the REFERENCE §4 formulas for one arc at a time with NumPy, as one writes them first).
+  Target ≥ 5 million configurations per second.
+* One Cosserat-rod statics solve of the ``bousbia-cdcr`` preset (25 units, 50 RK4 steps, three
+  cables, 8 N on cable 1) with :func:`cablerobot.continuum.cosserat.solve`, against the same
+  shooting method (same steps, same root finder) written straightforwardly in NumPy, with the 7
+  shots of each finite-difference Jacobian batched. Target ≤ 20 ms.
+* Per-unit capstan statics (:func:`cablerobot.continuum.friction.solve_statics`) batched over
+  500 tension sets, against solving them one at a time. No target (informative).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import root
+
+from _bench import Row, median_time
+from cablerobot import load_robot
+from cablerobot.continuum import cosserat, kinematics
+
+ARCS = 2_000_000
+LOOP_ARCS = 20_000
+FRICTION_SETS = 500
+
+
+def _fk_one(kappa: float, phi: float, s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Straightforward constant-curvature forward kinematics of one arc (REFERENCE §4)."""
+    theta = kappa * s
+    if kappa == 0.0:
+        p = np.array([0.0, 0.0, s])
+    else:
+        p = np.array(
+            [
+                math.cos(phi) * (1 - math.cos(theta)) / kappa,
+                math.sin(phi) * (1 - math.cos(theta)) / kappa,
+                math.sin(theta) / kappa,
+            ]
+        )
+
+    def rz(a: float) -> np.ndarray:
+        return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+
+    ry = np.array(
+        [[math.cos(theta), 0, math.sin(theta)], [0, 1, 0], [-math.sin(theta), 0, math.cos(theta)]]
+    )
+    return p, rz(phi) @ ry @ rz(-phi)
+
+
+class _NumpyShooting:
+    """The Cosserat shooting of :mod:`cablerobot.continuum.cosserat` in plain NumPy (baseline)."""
+
+    def __init__(self, rod: cosserat.TendonRod, tau: np.ndarray, steps: int) -> None:
+        self.rod, self.tau, self.steps = rod, tau, steps
+        self.kse = np.array([rod.shear_stiffness, rod.shear_stiffness, rod.axial_stiffness])
+        self.kbt = np.array([rod.bending_stiffness, rod.bending_stiffness, rod.torsional_stiffness])
+        r = rod.tendon_offsets
+        self.r = r
+        self.rhat = np.array([[[0, -x[2], x[1]], [x[2], 0, -x[0]], [-x[1], x[0], 0]] for x in r])
+
+    def rhs(self, y: np.ndarray) -> np.ndarray:
+        b = y.shape[0]
+        rot = y[:, 3:12].reshape(b, 3, 3)
+        e, u = y[:, 12:15], y[:, 15:18]
+        v = e + np.array([0.0, 0.0, 1.0])
+        nse, mbt = self.kse * e, self.kbt * u
+        c = -np.cross(u, mbt) - np.cross(v, nse)
+        d = -np.cross(u, nse)
+        pb = np.cross(u[:, None, :], self.r[None]) + v[:, None, :]
+        nrm = np.linalg.norm(pb, axis=-1)
+        q = pb / nrm[..., None]
+        ai = (self.tau / nrm)[..., None, None] * (np.eye(3) - q[..., :, None] * q[..., None, :])
+        bi = np.einsum("mij,bmjk->bmik", self.rhat, ai)
+        mat = np.zeros((b, 6, 6))
+        mat[:, :3, :3] = np.diag(self.kse) + ai.sum(1)
+        mat[:, :3, 3:] = -np.einsum("bmij,mjk->bik", ai, self.rhat)
+        mat[:, 3:, :3] = bi.sum(1)
+        mat[:, 3:, 3:] = np.diag(self.kbt) - np.einsum("bmij,mjk->bik", bi, self.rhat)
+        a_i = np.einsum("bmij,bmj->bmi", ai, np.cross(u[:, None, :], pb))
+        d -= a_i.sum(1)
+        c -= np.cross(self.r[None], a_i).sum(1)
+        dvu = np.linalg.solve(mat, np.concatenate([d, c], 1)[..., None])[..., 0]
+        uhat = np.zeros((b, 3, 3))
+        uhat[:, 0, 1], uhat[:, 0, 2], uhat[:, 1, 2] = -u[:, 2], u[:, 1], -u[:, 0]
+        uhat -= np.swapaxes(uhat, 1, 2)
+        return np.concatenate(
+            [np.einsum("bij,bj->bi", rot, v), (rot @ uhat).reshape(b, 9), dvu], axis=1
+        )
+
+    def tip(self, z: np.ndarray) -> np.ndarray:
+        rod = self.rod
+        y = np.zeros((z.shape[0], 18))
+        y[:, 3:12] = np.eye(3).reshape(9)
+        y[:, 12:15] = z[:, :3] * (rod.bending_stiffness / rod.length**2) / self.kse
+        y[:, 15:18] = z[:, 3:] / rod.length
+        h = rod.length / self.steps
+        for _ in range(self.steps):
+            k1 = self.rhs(y)
+            k2 = self.rhs(y + 0.5 * h * k1)
+            k3 = self.rhs(y + 0.5 * h * k2)
+            k4 = self.rhs(y + h * k3)
+            y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        rot = y[:, 3:12].reshape(-1, 3, 3)
+        e, u = y[:, 12:15], y[:, 15:18]
+        pb = np.cross(u[:, None, :], self.r[None]) + (e + np.array([0.0, 0.0, 1.0]))[:, None, :]
+        f = self.tau[None, :, None] * pb / np.linalg.norm(pb, axis=-1)[..., None]
+        res_v = (self.kse * e + f.sum(1)) * rod.length**2 / rod.bending_stiffness
+        res_u = (
+            (self.kbt * u + np.cross(self.r[None], f).sum(1)) * rod.length / rod.bending_stiffness
+        )
+        del rot
+        return np.concatenate([res_v, res_u], axis=1)
+
+    def solve(self) -> np.ndarray:
+        x0 = cosserat.constant_curvature_guess(self.rod, self.tau)
+
+        def fun(x: np.ndarray) -> np.ndarray:
+            return self.tip(x[None])[0]
+
+        def jac(x: np.ndarray) -> np.ndarray:
+            step = 1e-7 * np.maximum(1.0, np.abs(x))
+            res = self.tip(np.vstack([x, x + np.diag(step)]))
+            return ((res[1:] - res[0]) / step[:, None]).T
+
+        return np.asarray(root(fun, x0, jac=jac, method="hybr", options={"xtol": 1e-14}).x)
+
+
+def run() -> list[Row]:
+    rows: list[Row] = []
+    rng = np.random.default_rng(5)
+    kappa = rng.uniform(0.0, 15.0, ARCS)
+    phi = rng.uniform(-math.pi, math.pi, ARCS)
+    s = rng.uniform(0.05, 0.5, ARCS)
+    t_batch = median_time(lambda: kinematics.arc_frame(kappa, phi, s), repeat=5)
+
+    def loop() -> None:
+        for i in range(LOOP_ARCS):
+            _fk_one(kappa[i], phi[i], s[i])
+
+    t_loop = median_time(loop, repeat=3) / LOOP_ARCS
+    rate, base_rate = ARCS / t_batch / 1e6, 1.0 / t_loop / 1e6
+    rows.append(
+        Row(
+            name="constant-curvature FK, batched (2 M arcs)",
+            value=rate,
+            unit="M configurations/s",
+            baseline="per-configuration loop",
+            baseline_value=base_rate,
+            ratio=rate / base_rate,
+            target=">= 5 M configurations/s",
+            passed=rate >= 5.0,
+        )
+    )
+
+    robot = load_robot("bousbia-cdcr")
+    rod = cosserat.rod_of(robot)
+    tau = np.array([8.0, 0.0, 0.0])
+    steps = 2 * robot.num_units
+    ours = cosserat.solve(rod, tau, steps=steps)
+    t_ours = median_time(lambda: cosserat.solve(rod, tau, steps=steps), repeat=15)
+    baseline = _NumpyShooting(rod, tau, steps)
+    x_base = baseline.solve()
+    assert np.allclose(x_base, ours.unknowns, atol=1e-6), "baseline disagrees with the solver"
+    t_base = median_time(baseline.solve, repeat=3)
+    rows.append(
+        Row(
+            name=f"Cosserat statics, one solve ({steps} RK4 steps, bousbia-cdcr, 8 N)",
+            value=t_ours * 1e3,
+            unit="ms",
+            baseline="same shooting in plain NumPy",
+            baseline_value=t_base * 1e3,
+            ratio=t_base / t_ours,
+            target="<= 20 ms",
+            passed=t_ours <= 0.020,
+        )
+    )
+    tensions = rng.uniform(0.0, 8.0, (FRICTION_SETS, 3))
+    t_fric = median_time(lambda: robot.statics(tensions), repeat=5) / FRICTION_SETS
+
+    def one_by_one() -> None:
+        for t in tensions[:20]:
+            robot.statics(t)
+
+    t_single = median_time(one_by_one, repeat=3) / 20
+    rows.append(
+        Row(
+            name=f"per-unit capstan statics, batched ({FRICTION_SETS} tension sets, 25 units)",
+            value=t_fric * 1e3,
+            unit="ms per solve",
+            baseline="one solve at a time",
+            baseline_value=t_single * 1e3,
+            ratio=t_single / t_fric,
+        )
+    )
+    return rows
