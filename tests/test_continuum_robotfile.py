@@ -6,6 +6,7 @@ import copy
 import math
 from importlib import resources
 
+import numpy as np
 import pytest
 import yaml
 
@@ -98,3 +99,38 @@ def test_multi_section_robot_with_cables_ending_by_name():
     # the distal section alone must be bendable by the cables reaching it
     data["cables"] = data["cables"][:3] + extra[:2]
     assert "sections[1]" in problems_of(data)
+
+
+def two_section_robot():
+    data = preset_data()
+    data["sections"] = [
+        {"name": "proximal", "units": 8, "unit_length": 0.02},
+        {"name": "distal", "units": 6, "unit_length": 0.025},
+    ]
+    for c in data["cables"]:
+        c["section"] = "proximal"
+    data["cables"] += [
+        {"name": f"d{i}", "radius": 0.01, "angle": a, "section": "distal"}
+        for i, a in enumerate((0.5, 2.6, 4.7))
+    ]
+    return build_robot(data, "two.yaml")
+
+
+@pytest.mark.parametrize("routing", ["disks", "continuous"])
+def test_multi_section_cable_lengths_round_trip(rng, routing):
+    """Piecewise constant curvature: arcs → cable lengths → arcs, batched, two sections."""
+    robot = two_section_robot()
+    kappa = rng.uniform(0.0, 8.0, (50, 2))
+    phi = rng.uniform(-math.pi, math.pi, (50, 2))
+    ell = robot.cable_lengths(kappa, phi, routing=routing)
+    arcs = robot.arcs_from_cable_lengths(ell, routing=routing)
+    np.testing.assert_allclose(arcs.kappa, kappa, atol=1e-8)
+    np.testing.assert_allclose(arcs.arc_length, [[0.16, 0.15]] * 50, rtol=1e-10)
+    dphi = np.angle(np.exp(1j * (arcs.phi - phi)))
+    np.testing.assert_allclose(dphi[kappa > 1e-3], 0.0, atol=1e-7)
+    pts = robot.backbone(kappa, phi, samples=10)
+    assert pts.shape == (50, 21, 3)
+    np.testing.assert_allclose(pts[:, -1], robot.section_frames(kappa, phi).position[:, -1])
+    # arc length of the backbone polyline approaches the robot length
+    seg = np.linalg.norm(np.diff(robot.backbone(kappa[:3], phi[:3], 400), axis=-2), axis=-1)
+    np.testing.assert_allclose(seg.sum(axis=-1), robot.length, rtol=1e-4)

@@ -298,6 +298,100 @@ class ContinuumRobot:
         out: FloatArray = (stacked * mask).sum(axis=-1)
         return out
 
+    def arcs_from_cable_lengths(
+        self, lengths: ArrayLike, *, routing: str = "disks"
+    ) -> kinematics.ArcParameters:
+        """Arc parameters of every section from the cable lengths (inverse of
+        :meth:`cable_lengths`).
+
+        Sections are solved from the base: section j from the cables attached on it (at least
+        three, not coplanar with the backbone), after subtracting from every cable the length it
+        runs along the sections already solved.
+
+        Parameters
+        ----------
+        lengths : array_like, shape (..., m)
+            Cable lengths from the base disk to each cable's attachment (m).
+        routing : {"disks", "continuous"}
+
+        Returns
+        -------
+        ArcParameters
+            Arrays of shape ``(..., n_sections)``.
+
+        Raises
+        ------
+        ValueError
+            If a section has fewer than three cables attached on it.
+        UnreachableError
+            If the lengths are inconsistent with piecewise constant curvature.
+        """
+        if routing not in ("disks", "continuous"):
+            raise ValueError(f"routing must be 'disks' or 'continuous', got {routing!r}")
+        remaining = np.array(lengths, dtype=np.float64)
+        ends = np.array([c.section for c in self.cables])
+        parts: list[kinematics.ArcParameters] = []
+        for j, sec in enumerate(self.sections):
+            mine = np.nonzero(ends == j)[0]
+            if mine.size < 3:
+                raise ValueError(
+                    f"section {sec.name!r} has {mine.size} cable(s) attached on it; its arc "
+                    "needs at least three"
+                )
+            disks = sec.units if routing == "disks" else None
+            arc = kinematics.arc_from_cable_lengths(
+                remaining[..., mine],
+                radius=self.cable_radii[mine],
+                angles=self.cable_angles[mine],
+                disks=disks,
+            )
+            parts.append(arc)
+            along = ends > j
+            if np.any(along):
+                used = kinematics.cable_lengths(
+                    arc.kappa,
+                    arc.phi,
+                    arc.arc_length,
+                    radius=self.cable_radii,
+                    angles=self.cable_angles,
+                    disks=disks,
+                )
+                remaining = remaining - np.where(along, used, 0.0)
+        return kinematics.ArcParameters(
+            np.stack([a.kappa for a in parts], axis=-1),
+            np.stack([a.theta for a in parts], axis=-1),
+            np.stack([a.phi for a in parts], axis=-1),
+            np.stack([a.arc_length for a in parts], axis=-1),
+        )
+
+    def backbone(self, kappa: ArrayLike, phi: ArrayLike, samples: int = 20) -> FloatArray:
+        """Backbone points of piecewise constant curvature, ``(..., n_sections·samples + 1, 3)``
+        (m, robot base frame), from the base to the tip.
+
+        Parameters
+        ----------
+        kappa, phi : array_like, shape (..., n_sections)
+            Arc parameters of each section (1/m, rad).
+        samples : int
+            Points per section (≥ 1) after its base.
+        """
+        k = np.asarray(kappa, dtype=np.float64)
+        p = np.asarray(phi, dtype=np.float64)
+        frames = self.section_frames(k, p)
+        lengths = np.array([sec.length for sec in self.sections])
+        frac = np.arange(1, samples + 1) / samples
+        local = kinematics.arc_frame(k[..., None], p[..., None], lengths[:, None] * frac)
+        n = len(self.sections)
+        base_pos = np.concatenate(
+            [np.zeros((*k.shape[:-1], 1, 3)), frames.position[..., :-1, :]], axis=-2
+        )
+        eye = np.broadcast_to(np.eye(3), (*k.shape[:-1], 1, 3, 3))
+        base_rot = np.concatenate([eye, frames.rotation[..., :-1, :, :]], axis=-3)
+        pts = base_pos[..., None, :] + np.einsum("...nij,...nsj->...nsi", base_rot, local.position)
+        pts = pts.reshape((*k.shape[:-1], n * samples, 3))
+        out: FloatArray = np.concatenate([np.zeros((*k.shape[:-1], 1, 3)), pts], axis=-2)
+        return out
+
     def frictionless_curvature(self, tensions: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Curvature and bending plane of every unit without friction (every unit of a cable
         carries its base tension).
