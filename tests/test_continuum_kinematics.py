@@ -92,7 +92,7 @@ def test_inverse_point_batches_and_reachability():
     pts = cc.arc_frame([0.0, 3.0, 6.0], [0.0, 1.0, -2.0], 0.2).position.reshape(3, 1, 3)
     arc = cc.check_reachable(pts, 0.2)
     assert arc.kappa.shape == (3, 1)
-    with pytest.raises(cc.UnreachableError, match=r"expected the backbone length 0\.2"):
+    with pytest.raises(cc.UnreachableError, match=r"inextensible backbone of length 0\.2 m"):
         cc.check_reachable([0.0, 0.0, 0.15], 0.2)
     with pytest.raises(cc.UnreachableError, match="negative z axis"):
         cc.inverse_point([0.0, 0.0, -0.1])

@@ -322,9 +322,11 @@ def check_reachable(
     if np.any(gap > tolerance):
         idx = int(np.argmax(np.ravel(gap)))
         s = float(np.ravel(params.arc_length)[idx])
+        where = np.asarray(point, dtype=np.float64).reshape(-1, 3)[idx].tolist()
         raise UnreachableError(
-            f"point #{idx}: the constant-curvature arc through it has length {s:.9g} m; "
-            f"expected the backbone length {length:.9g} m (within {tolerance:g} m)"
+            f"point {where} m is not reachable by an inextensible backbone of length "
+            f"{length:.9g} m: the constant-curvature arc through it has length {s:.9g} m "
+            f"(tolerance {tolerance:g} m)"
         )
     return params
 
