@@ -6,8 +6,8 @@ A file has these top-level keys (SI units throughout; angles in rad)::
     name: bousbia-cdcr                # required
     description: "..."                # optional free text
     rod:                              # the flexible backbone, solid circular section
-      youngs_modulus: 3.5e9           # E, Pa
-      poisson_ratio: 0.36             # ν
+      youngs_modulus: 1.7e+9          # E, Pa (YAML needs the "+" to read a number)
+      poisson_ratio: 0.4              # ν
       diameter: 0.004                 # m
     disks:                            # rigid spacer disks (thin in the kinematics)
       outer_diameter: 0.04            # m
@@ -15,7 +15,7 @@ A file has these top-level keys (SI units throughout; angles in rad)::
       thickness: 0.003                # m, < every unit_length
     sections:                         # from the base to the tip, at least one
       - name: "1"                     # optional, default its 1-based index
-        units: 20                     # units (spacer disks above the section's base)
+        units: 25                     # units (spacer disks above the section's base)
         unit_length: 0.02             # m, rod length between consecutive disks
     cables:                           # at least three
       - name: "1"                     # optional, default its 1-based index
@@ -23,7 +23,7 @@ A file has these top-level keys (SI units throughout; angles in rad)::
         angle: 0.0                    # rad around the backbone, from the disks' x axis
         section: 1                    # 1-based index (or name) of the section it ends on
     friction:
-      coefficient: 0.25               # capstan μ between cables and disk holes, ≥ 0
+      coefficient: 0.3                # capstan μ between cables and disk holes, ≥ 0
 
 :func:`build` validates a parsed mapping and returns a
 :class:`~cablerobot.continuum.robot.ContinuumRobot`; every problem is reported with its key path
