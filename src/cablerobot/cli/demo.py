@@ -1,26 +1,28 @@
-"""``cablerobot demo --out DIR``: run every study reproduction into ``DIR/<study>``.
-
-(Minimal version written on the continuum branch so that the CLI imports; the lead's version on
-main supersedes it.)
-"""
+"""``cablerobot demo``: the headline job that ``make demo`` runs."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import click
 
 
 @click.command()
-@click.option("--out", "out", default="results", show_default=True, help="Output folder.")
-@click.pass_context
-def demo(ctx: click.Context, out: str) -> None:
-    """Reproduce every study (``cablerobot reproduce STUDY --out DIR/STUDY``)."""
-    from cablerobot.cli.reproduce import reproduce
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("results"),
+    show_default=True,
+    help="Folder for the tables, figures and reports.",
+)
+def demo(out: Path) -> None:
+    """Run the headline reproductions and write their results into OUT."""
+    from cablerobot.demo import run_demo
 
-    for name, command in sorted(reproduce.commands.items()):
-        click.echo(f"== reproduce {name}", err=True)
-        ctx.invoke(command, out=f"{out}/{name}")
+    for line in run_demo(out):
+        click.echo(line)
 
 
 def register(group: click.Group) -> None:
-    """Add ``demo`` to the ``cablerobot`` group."""
+    """Add this module's commands to the ``cablerobot`` group."""
     group.add_command(demo)
