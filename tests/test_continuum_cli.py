@@ -205,3 +205,19 @@ def test_reproduce_continuum(tmp_path):
     assert report.count("data:image/png;base64,") == 6
     assert "http://" not in report and "https://" not in report and "<script" not in report
     assert "continuum study" in proc.stderr
+
+
+def test_cycle_command_shows_hysteresis():
+    doc = run_json("cc", "cycle", "bousbia-cdcr", "--max-tension", "6", "--steps", "6")
+    tension, tip = np.array(doc["tension"]), np.array(doc["tip"])
+    assert tension.tolist() == [0, 1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 1, 0]
+    # same tension, different tip on the way up and down; both ends straight
+    assert np.linalg.norm(tip[3] - tip[9]) > 1e-3
+    np.testing.assert_allclose(tip[0], tip[-1], atol=1e-15)
+    assert max(doc["difference"]) > 0.01
+    free = run_json(
+        "cc", "cycle", "bousbia-cdcr", "--max-tension", "6", "--steps", "6", "--mu", "0"
+    )
+    assert max(free["difference"]) < 1e-12
+    code, _out, err = run("cc", "cycle", "bousbia-cdcr", "--max-tension", "6", "--cable", "4")
+    assert code == 2 and "--cable" in err

@@ -2,7 +2,8 @@
 
 ``cablerobot cc ik --point X Y Z``, ``cc fk --kappa K --phi P --length S``,
 ``cc cables --kappa K --phi P --length S --radius D --angles B1 B2 … [--disks N]``,
-``cc statics ROBOT --tensions T1 … Tm`` and ``cc cosserat ROBOT --tensions T1 … Tm``.
+``cc statics ROBOT --tensions T1 … Tm``, ``cc cycle ROBOT --max-tension T`` (hysteresis) and
+``cc cosserat ROBOT --tensions T1 … Tm``.
 Metres, radians (``--degrees`` switches the typed angles), newtons; ``--json`` prints JSON.
 """
 
@@ -237,6 +238,79 @@ def statics(
     for k in range(r.num_units):
         tk = np.array2string(result.unit_tensions[:, k], precision=4)
         click.echo(f"{k + 1:>5} {result.kappa[k]:12.6f} {result.phi[k]:10.6f} {tk}")
+
+
+@cc.command("cycle")
+@click.argument("robot")
+@click.option(
+    "--cable",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="1-based index of the cable pulled and released.",
+)
+@click.option(
+    "--max-tension",
+    type=click.FloatRange(min=0.0, min_open=True),
+    required=True,
+    help="Largest base tension of the cycle (N).",
+)
+@click.option(
+    "--steps",
+    type=click.IntRange(min=1),
+    default=20,
+    show_default=True,
+    help="Quasi-static steps of the pull and of the release.",
+)
+@click.option(
+    "--mu",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Friction coefficient; default the robot's.",
+)
+@json_option
+def cycle(
+    robot: str, cable: int, max_tension: float, steps: int, mu: float | None, as_json: bool
+) -> None:
+    """Pull one cable from 0 to --max-tension and release it, quasi-statically, with stick and
+    slip at every hole: the tip path with friction beside the frictionless one (hysteresis)."""
+    from cablerobot.continuum import friction
+
+    r = continuum_robot(robot)
+    if cable > r.num_cables:
+        raise click.BadParameter(
+            f"{cable} is not a cable of {r.name} (1 … {r.num_cables})", param_hint="--cable"
+        )
+    used = r.friction_coefficient if mu is None else mu
+    up = np.linspace(0.0, max_tension, steps + 1)
+    history = np.zeros((2 * steps + 1, r.num_cables))
+    history[:, cable - 1] = np.concatenate([up, up[-2::-1]])
+    path = friction.quasi_static_path(r, history, friction_coefficient=used)
+    free = friction.solve_statics(r, history, motion=1.0, friction_coefficient=0.0)
+    gap = np.linalg.norm(path.tip_position - free.tip_position, axis=-1)
+    if as_json:
+        echo_json(
+            {
+                "tension": history[:, cable - 1],
+                "tip": path.tip_position,
+                "frictionless_tip": free.tip_position,
+                "difference": gap,
+                "friction_coefficient": used,
+            }
+        )
+        return
+    click.echo(
+        f"{r.name}: cable {r.cables[cable - 1].name} pulled to {max_tension:g} N and "
+        f"released, mu = {used:g}"
+    )
+    click.echo(
+        f"{'step':>5} {'tension (N)':>12} {'tip x, y, z (m)':>30} {'frictionless gap (mm)':>22}"
+    )
+    for k, (t, tip, g) in enumerate(
+        zip(history[:, cable - 1], path.tip_position, gap, strict=True)
+    ):
+        xyz = ", ".join(f"{v:.4f}" for v in tip)
+        click.echo(f"{k:>5} {t:12.4f} {xyz:>30} {g * 1e3:22.2f}")
 
 
 @cc.command("cosserat")
