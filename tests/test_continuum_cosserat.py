@@ -90,7 +90,8 @@ def test_tip_force_makes_constant_curvature_fail_by_several_percent():
 
 def test_equilibrium_of_the_whole_robot():
     """Free body of rod + tendons: the base reaction balances the external tip load (the tendon
-    forces are internal). Checked on the base force n(0) = R K_se (v − v*) + Σ tendon pulls."""
+    forces are internal). Checked on the base force n(0) = K_se (v − v*) + Σ tendon pulls and on
+    the moment about the base."""
     t = np.array([3.0, 1.0, 0.0])
     force = np.array([0.05, -0.02, -0.03])
     sol = cosserat.solve(ROD, t, tip_force=force, steps=50)
@@ -98,8 +99,13 @@ def test_equilibrium_of_the_whole_robot():
     v0 = sol.shear_strain[0]
     n_rod = kse * (v0 - [0, 0, 1])
     pb = np.cross(sol.curvature[0], ROD.tendon_offsets) + v0
-    n_tendons = (t[:, None] * pb / np.linalg.norm(pb, axis=1)[:, None]).sum(axis=0)
-    np.testing.assert_allclose(n_rod + n_tendons, force, atol=1e-9)
+    pulls = t[:, None] * pb / np.linalg.norm(pb, axis=1)[:, None]
+    np.testing.assert_allclose(n_rod + pulls.sum(axis=0), force, atol=1e-9)
+    # moments about the base: rod moment + tendon pulls at their holes = tip force at the tip
+    kbt = np.array([EI, EI, ROD.torsional_stiffness])
+    m_rod = kbt * sol.curvature[0]
+    m_tendons = np.cross(ROD.tendon_offsets, pulls).sum(axis=0)
+    np.testing.assert_allclose(m_rod + m_tendons, np.cross(sol.tip_position, force), atol=1e-9)
 
 
 def test_two_sections_match_piecewise_constant_curvature():
