@@ -216,7 +216,8 @@ def friction_study(robot: ContinuumRobot, t_max: float, tick: Callable[[], None]
     tick()
     k_up = FRICTION_STEPS
     k_half = FRICTION_STEPS // 2
-    loading, unloading = diff[: k_up + 1], diff[k_up:]
+    # the unloading branch starts at the turning point shared with loading: leave it out
+    loading, unloading = diff[: k_up + 1], diff[k_up + 1 :]
     # hysteresis: tip distance between loading and unloading at the same tension
     hyst = np.linalg.norm(path.tip_position[: k_up + 1] - path.tip_position[k_up:][::-1], axis=1)
     return {
@@ -474,12 +475,16 @@ compliance; the study's FEM vs CC: &lt; 0.4 mm)</li>
 <ul>{loads}</ul></li>
 <li>Cosserat tendon path lengths vs constant-curvature continuous-routing lengths:
 {_fmt(ik["cosserat_tendon_length_vs_cc_max_mm"])} mm</li></ul>
+<p>The position and cable-length differences are the rod's axial compliance under the pull, which
+the inextensible constant-curvature model ignores: T_max L / EA =
+{_fmt(ik["max_tension_N"] * robot.length / robot.rod.axial_stiffness * 1e3)} mm.</p>
 <h2>Friction</h2>
 <p>At the largest tension ({_fmt(fr["max_tension_N"])} N) the tip bends by
 {_fmt(bend["frictionless"])}° without friction and {_fmt(bend["pulling"])}° with friction
 (pulling); at half that tension {_fmt(half["frictionless"])}° without friction,
 {_fmt(half["loading"])}° loading and {_fmt(half["unloading"])}° unloading. Largest trajectory difference while pulling
-{_fmt(fr["loading_max_difference_mm"])} mm, while releasing {_fmt(fr["unloading_max_difference_mm"])} mm;
+{_fmt(fr["loading_max_difference_mm"])} mm, while releasing (after the turning point)
+{_fmt(fr["unloading_max_difference_mm"])} mm;
 hysteresis (loading vs unloading tip at the same tension) up to {_fmt(fr["hysteresis_max_mm"])} mm.</p>
 {figs}
 </body></html>
