@@ -74,7 +74,7 @@ def ik(
     degrees: bool,
     as_json: bool,
 ) -> None:
-    """Inverse constant-curvature kinematics (eq. 2–4): arc parameters of a tip point."""
+    """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4)."""
     if length is None:
         arc = kinematics.inverse_point(np.array(point))
     else:
