@@ -226,7 +226,7 @@ def test_cycle_command_shows_hysteresis():
 def test_robot_file_errors_reach_the_user_as_one_line(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(
-        "kind: continuum\nname: x\nrod: {youngs_modulus: 1.7e9, poisson_ratio: 0.4, diameter: 0.004}\n"
+        "kind: continuum\nname: x\nrod: {youngs_modulus: stiff, poisson_ratio: 0.4, diameter: 0.004}\n"
     )
     code, _out, err = run("info", str(bad))
     assert code == 2 and err.count("\n") == 1

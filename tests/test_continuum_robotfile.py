@@ -8,16 +8,15 @@ from importlib import resources
 
 import numpy as np
 import pytest
-import yaml
 
 from cablerobot import RobotFileError, load_parallel_robot, load_robot
 from cablerobot.continuum import ContinuumRobot
-from cablerobot.robotfile import build_robot
+from cablerobot.robotfile import build_robot, parse_yaml
 
 
 def preset_data():
     text = (resources.files("cablerobot") / "presets" / "bousbia-cdcr.yaml").read_text("utf-8")
-    return yaml.safe_load(text)
+    return parse_yaml(text, "preset:bousbia-cdcr")
 
 
 def problems_of(data):
@@ -45,14 +44,14 @@ def test_parallel_loader_refuses_a_continuum_robot():
 
 def test_every_problem_is_reported_with_its_path():
     data = preset_data()
-    data["rod"]["youngs_modulus"] = "1.7e9"
+    data["rod"]["youngs_modulus"] = "stiff"
     del data["disks"]["thickness"]
     data["cables"][1]["radius"] = 0.05
     data["cables"][2]["section"] = 4
     data["friction"]["coefficient"] = -0.1
     data["sections"][0]["extra"] = 1
     found = problems_of(data)
-    assert "rod.youngs_modulus" in found and "got '1.7e9'" in found["rod.youngs_modulus"]
+    assert "rod.youngs_modulus" in found and "got 'stiff'" in found["rod.youngs_modulus"]
     assert found["disks.thickness"] == "missing required key"
     assert "friction.coefficient" in found
     assert found["sections[0].extra"] == "unknown key"

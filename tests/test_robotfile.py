@@ -11,12 +11,12 @@ import pytest
 import yaml
 
 from cablerobot import RobotFileError, available_presets, load_parallel_robot, load_robot
-from cablerobot.robotfile import read_robot_source
+from cablerobot.robotfile import parse_yaml, read_robot_source
 
 
 def caroca_data() -> dict[str, Any]:
     _, text = read_robot_source("caroca")
-    data: dict[str, Any] = yaml.safe_load(text)
+    data: dict[str, Any] = parse_yaml(text, "preset:caroca")
     return data
 
 
@@ -169,3 +169,12 @@ def test_all_problems_reported_at_once(tmp_path):
 def test_neither_file_nor_preset():
     with pytest.raises(RobotFileError, match="no such file, and not a preset name"):
         load_robot("no/such/robot.yaml")
+
+
+def test_exponent_numbers_without_dot_are_floats(tmp_path):
+    """YAML 1.2 / JSON numbers such as 3.66e2 and 1e4 are floats (PyYAML alone reads 1e4 as text)."""
+    text = read_robot_source("caroca")[1].replace("mass: 366.0", "mass: 3.66e2")
+    text = text.replace("tension_max: 9200.0}", "tension_max: 1e4}", 1)
+    robot = load_robot(write(tmp_path, text))
+    assert robot.platform.mass == 366.0
+    assert robot.cables[0].tension_max == 1e4

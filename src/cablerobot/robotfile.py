@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import re
 from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
@@ -66,10 +67,35 @@ def read_robot_source(source: str | Path) -> tuple[str, str]:
     )
 
 
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading numbers such as ``1.7e9`` and ``1e-3`` as floats.
+
+    PyYAML follows YAML 1.1, where a float needs a dot and a signed exponent, so ``1.7e9`` would be
+    the string ``"1.7e9"``; robot files are written by people who expect YAML 1.2 (and JSON).
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
 def parse_yaml(text: str, origin: str) -> dict[str, Any]:
-    """Parse YAML text into a mapping, reporting syntax errors with their line and column."""
+    """Parse YAML text into a mapping, reporting syntax errors with their line and column.
+
+    Numbers in exponent notation without a dot (``1.7e9``, ``2e-3``) are read as floats.
+    """
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass: safe
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""

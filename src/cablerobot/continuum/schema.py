@@ -6,7 +6,7 @@ A file has these top-level keys (SI units throughout; angles in rad)::
     name: bousbia-cdcr                # required
     description: "..."                # optional free text
     rod:                              # the flexible backbone, solid circular section
-      youngs_modulus: 1.7e+9          # E, Pa (YAML needs the "+" to read a number)
+      youngs_modulus: 1.7e9           # E, Pa
       poisson_ratio: 0.4              # ν
       diameter: 0.004                 # m
     disks:                            # rigid spacer disks (thin in the kinematics)

@@ -12,7 +12,7 @@ description: >
 rod:
   # PA12 nylon rod: E ~ 1.6-1.8 GPa (extruded PA12 data sheets), nu ~ 0.4. A nylon rod is the
   # usual "plastic" backbone that takes large elastic bends without creep failure.
-  youngs_modulus: 1.7e+9  # (YAML needs the + to read a number)
+  youngs_modulus: 1.7e9
   poisson_ratio: 0.4
   # 4 mm diameter: EI = 1.7e9 * pi * 0.004^4 / 64 = 0.0214 N m^2, the same order as the 0.0102 N m^2
   # of the 0.2 m reference section (REFERENCE.md section 4); a 180-degree bend of the 0.5 m robot
