@@ -23,6 +23,7 @@ from cablerobot.errors import CableRobotError
 COMMAND_MODULES = [
     "cablerobot.cli.parallel",
     "cablerobot.cli.reproduce",
+    "cablerobot.cli.control",
     "cablerobot.cli.demo",
 ]
 

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.parallel import geometry
+from cablerobot.parallel.control.parameters import ControlParameters
 from cablerobot.parallel.forward import ForwardGeometryResult, ForwardGeometrySolver
 from cablerobot.spatial import FloatArray
 
@@ -97,6 +98,8 @@ class ParallelRobot:
     # --- simulation attributes (drives, cable model, pulleys, sensors) go here ---
 
     # --- control attributes go here ---
+    #: The controllers' gains and models (the file's ``control`` section), or None.
+    control: ControlParameters | None = None
 
     @property
     def num_cables(self) -> int:

@@ -30,6 +30,7 @@ from annotated_types import Len
 from pydantic import Field
 
 from cablerobot.errors import Problem, RobotFileError
+from cablerobot.parallel.control.parameters import ControlParameters
 from cablerobot.parallel.robot import Cable, ParallelRobot, Platform, _frozen
 from cablerobot.robotfile import validate_model
 from cablerobot.schema_types import (
@@ -63,6 +64,34 @@ class PlatformSpec(StrictModel):
     inertia: Mat3
 
 
+class ControlSpec(StrictModel):
+    """The optional ``control`` section: the controllers' gains and models, e.g.::
+
+        control:
+          period: 0.01                  # s, control period
+          kp: 0.05                      # N m/rad, motor side
+          kd: 0.01                      # N m s/rad
+          winch_radius: 0.06            # m, the controller's model
+          reduction: 40.0
+          coulomb_friction: 0.2         # N m, eq. 14
+          viscous_friction: 0.001       # N m s/rad
+          friction_speed_band: 1.0      # rad/s
+          estimator_time_constant: 0.25 # s
+
+    See :class:`~cablerobot.parallel.control.parameters.ControlParameters` for each field.
+    """
+
+    period: PositiveFinite
+    kp: PositiveFinite
+    kd: NonNegativeFinite
+    winch_radius: PositiveFinite
+    reduction: PositiveFinite
+    coulomb_friction: NonNegativeFinite
+    viscous_friction: NonNegativeFinite
+    friction_speed_band: PositiveFinite
+    estimator_time_constant: PositiveFinite
+
+
 class ParallelRobotSpec(StrictModel):
     """A whole parallel-robot file."""
 
@@ -75,6 +104,7 @@ class ParallelRobotSpec(StrictModel):
     # --- simulation sections (drives, cable model, pulleys, sensors) go here ---
 
     # --- control section goes here ---
+    control: ControlSpec | None = None
 
 
 def _semantic_problems(spec: ParallelRobotSpec) -> list[Problem]:
@@ -182,4 +212,5 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
         source=origin,
         # --- simulation fields ---
         # --- control fields ---
+        control=None if spec.control is None else ControlParameters(**spec.control.model_dump()),
     )

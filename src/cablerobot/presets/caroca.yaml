@@ -44,3 +44,31 @@ platform:
 # --- simulation sections (drives, cable model, pulleys, sensors) ---
 
 # --- control section ---
+# Gains and models of the PD / PDFF / PDFFRT / PDFF+ controllers (cablerobot.parallel.control).
+# The study gives no values; each is chosen as stated, once, on the empty platform (366 kg), and the
+# same values serve every controller and payload (Picard 2018, section 4).
+control:
+  # 10 ms: the study's real-time loop (section 2.1).
+  period: 0.01
+  # kp (N m/rad, motor side): chosen so that the PD alone holds the EMPTY platform within 40 mm of
+  #   the test path at standstill (largest static sag along A-B-C-D-E, predicted from
+  #   (kp (r/R)^2 W W^T) dx = w_g: 40.2 mm at kp = 0.10). That static stiffness is the PD's accuracy
+  #   criterion "with the MP alone"; a stiffer loop excites the cables' axial modes more with the
+  #   encoder quantisation. Consequence, not a target: about 54 mm static RMS sag at 615 kg.
+  kp: 0.10
+  # kd (N m s/rad): damping ratio about 1 of the vertical mode with the empty platform, motor-side
+  #   inertia J = J_d + m (R/r)^2 / sum(u_z^2): kd = 2 sqrt(kp J).
+  kd: 0.04
+  # The controller's model of the transmission: the study's winch (120 mm diameter) and gearbox.
+  winch_radius: 0.06
+  reduction: 40.0
+  # Friction compensation (eq. 14): the drive model's nominal friction, as an identification on the
+  #   robot would give it.
+  coulomb_friction: 0.2
+  viscous_friction: 0.001
+  # sign(q_dot) of eq. 14 is a ramp below 1 rad/s (motor side; 1.5 mm/s of cable), above the
+  #   speed noise of the encoder difference.
+  friction_speed_band: 1.0
+  # Low-pass filter of the payload estimate: 0.25 s, so that a 40 % mass step settles within 2 %
+  #   in about 3.5 tau = 0.9 s (< 2 s after the M2 drop) while averaging the tension noise.
+  estimator_time_constant: 0.25

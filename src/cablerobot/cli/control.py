@@ -1,0 +1,74 @@
+"""Commands on payload estimation: ``estimate-payload``."""
+
+from __future__ import annotations
+
+import math
+
+import click
+import numpy as np
+
+from cablerobot.cli.common import (
+    degrees_option,
+    echo_json,
+    json_option,
+    parallel_robot,
+    pose_from_cli,
+    pose_option,
+)
+from cablerobot.cli.varargs import VariadicOption, parse_floats
+from cablerobot.parallel.control.estimation import estimate_payload_study
+
+
+@click.command("estimate-payload")
+@click.argument("robot")
+@pose_option
+@click.option(
+    "--tensions",
+    cls=VariadicOption,
+    required=True,
+    metavar="T1 … Tm",
+    help="Measured cable tensions (N), one per cable.",
+)
+@degrees_option
+@json_option
+def estimate_payload(
+    robot: str, pose: tuple[float, ...], tensions: tuple[str, ...], degrees: bool, as_json: bool
+) -> None:
+    """The study's payload estimator (eq. 17): mass and centre of mass from one set of tensions.
+
+    W is built at the given pose with the robot's fixed exit points; the least squares solves
+    W t + [0, 0, −m g, −m g y_G, m g x_G, 0] = 0 for (m, m x_G, m y_G). z_G is not observable from
+    one pose and is reported as null. The residual (N and N·m) is the wrench left unexplained.
+    """
+    r = parallel_robot(robot)
+    values = parse_floats(tensions, "--tensions")
+    if len(values) != r.num_cables:
+        raise click.BadParameter(
+            f"got {len(values)} tensions; {r.name} has {r.num_cables} cables",
+            param_hint="--tensions",
+        )
+    x = pose_from_cli(pose, degrees)
+    est = estimate_payload_study(r.wrench_matrix(x), np.array(values))
+    mass = float(est.mass)
+    if not mass > 0.0:
+        raise click.BadParameter(
+            f"these tensions hold no weight (estimated mass {mass:.6g} kg); expected a vertical "
+            "tension resultant > 0",
+            param_hint="--tensions",
+        )
+    com = [float(v) if math.isfinite(v) else None for v in est.center_of_mass]
+    residual = float(est.residual)
+    if as_json:
+        echo_json({"mass": mass, "center_of_mass": com, "residual": residual})
+        return
+    click.echo(f"mass: {mass:.3f} kg")
+    click.echo(
+        f"centre of mass (Fp): x_G {com[0]:.4f} m, y_G {com[1]:.4f} m, z_G not observable "
+        "from one pose"
+    )
+    click.echo(f"residual: {residual:.3g} (N, N·m)")
+
+
+def register(group: click.Group) -> None:
+    """Add this module's commands to the ``cablerobot`` group."""
+    group.add_command(estimate_payload)

@@ -1,0 +1,325 @@
+"""Motor-space controllers of the study (Picard 2018, §4–5): PD, PDFF, PDFFRT and PDFF+.
+
+Interface (the simulator's, documented once in ``cablerobot.parallel.simulation.interface``): a
+controller is built with the robot model, the desired trajectory and the gains; the simulator calls
+``controller(t, measurements)`` every control period (zero-order hold) and reads
+``controller.telemetry`` after each call. ``measurements`` carries ``motor_angles (m,)`` (rad,
+encoders), ``motor_speeds (m,)`` (rad/s) and ``tensions (m,)`` (N, dynamometers); nothing else.
+
+Conventions (shared with the simulator): motor angle ``q`` positive unwinds the cable, the unwound
+length is ``l = l_zero + (R / r) q`` with ``q = 0`` at homing, where ``l_zero`` is the controller's
+model length (fixed exit points) at the trajectory's start pose; motor torque ``τ`` is positive in
+the unwinding direction, so that holding a load takes a negative torque (the study's Fig. 16).
+
+Control law, per motor (all controllers):
+
+    τ = Kp (q_d − q) + Kd (q̇_d − q̇)  +  τ_f(q̇)  +  τ_FF
+
+- ``q_d = (r / R)(l(X_d) − l_zero)`` and ``q̇_d = (r / R) J(X_d) v_d`` from the inverse geometric
+  and kinematic models (eq. 1, 6) at the desired pose ``X_d`` and twist ``v_d``, fixed exit points;
+- friction compensation (eq. 14) ``τ_f = F_c sgn(q̇) + F_v q̇`` with the *measured* speed, the sign
+  replaced by a linear ramp over ``|q̇| < friction_speed_band`` (encoder-quantised speeds would
+  make a pure sign chatter by ``±F_c`` at rest);
+- feedforward (eq. 15) in this sign convention: the tensions ``t_FF = m_p W⁺ (Ẍ_d − g)`` with
+  ``g = [0, 0, −9.81, 0, 0, 0]``, ``Ẍ_d = [p̈_d ; ω̇_d]`` and ``W⁺`` the Moore–Penrose inverse at
+  ``X_d``, then ``τ_FF = −(R / r) t_FF``. The study writes ``τ_FF = m_p R W⁺ (Ẍ_d + g) / r`` with its
+  own signs for ``g`` (pointing down, "+g" meaning the wrench that holds the platform) and for the
+  torque (winding positive); both give a winding torque that holds ``m_p`` against gravity. As in
+  eq. 15, the rotational rows are ``m_p ω̇_d`` (the study's formula, no inertia tensor) and the
+  centre of mass is not compensated.
+
+The four controllers differ only in the mass ``m_p`` of the feedforward: none (PD), the platform's
+own mass from the robot file (PDFF), the real-time estimate of eq. 16–17 (PDFFRT), the true total
+mass given by the caller (PDFF+, the ideal reference).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
+
+import numpy as np
+
+from cablerobot.errors import CableRobotError
+from cablerobot.parallel.control.estimation import G, RealTimePayloadEstimator
+from cablerobot.parallel.control.parameters import ControlParameters
+from cablerobot.spatial import FloatArray
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from cablerobot.parallel.robot import ParallelRobot
+
+
+class MotorMeasurements(Protocol):
+    """What a controller reads (the fields of the simulator's ``Measurements``)."""
+
+    @property
+    def motor_angles(self) -> FloatArray: ...
+    @property
+    def motor_speeds(self) -> FloatArray: ...
+    @property
+    def tensions(self) -> FloatArray: ...
+
+
+class DesiredTrajectory(Protocol):
+    """A desired platform trajectory (``cablerobot.trajectory.Trajectory``)."""
+
+    @property
+    def duration(self) -> float: ...
+    def sample(self, t: ArrayLike) -> Any:
+        """A sample with fields ``pose (..., 6)``, ``twist (..., 6)``, ``twist_rate (..., 6)``."""
+        ...
+
+
+#: Gravity as a 6-vector (Fb): the acceleration term of eq. 15.
+GRAVITY_6 = np.array([0.0, 0.0, -G, 0.0, 0.0, 0.0])
+
+
+def _rotation(roll: float, pitch: float, yaw: float) -> FloatArray:
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def single_pose_geometry(
+    exit_points: FloatArray, anchor_points: FloatArray, pose: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Lengths ``(m,)`` and wrench matrix ``(6, m)`` at one pose — the fast path of the control loop.
+
+    Same model as :func:`cablerobot.parallel.geometry.inverse_geometry` (fixed exit points, eq. 1–4)
+    without its batch handling.
+    """
+    q = anchor_points @ _rotation(pose[3], pose[4], pose[5]).T
+    vec = exit_points - pose[:3] - q
+    lengths = np.sqrt(np.einsum("ij,ij->i", vec, vec))
+    u = vec / lengths[:, None]
+    w = np.empty((6, exit_points.shape[0]))
+    w[:3] = u.T
+    w[3:] = np.cross(q, u).T
+    return lengths, w
+
+
+def pseudo_inverse_apply(w: FloatArray, wrench: FloatArray) -> FloatArray:
+    """``W⁺ wrench = Wᵀ (W Wᵀ)⁻¹ wrench`` for a full-row-rank ``W (6, m)`` (one 6×6 solve)."""
+    out: FloatArray = w.T @ np.linalg.solve(w @ w.T, wrench)
+    return out
+
+
+class MotorSpaceController:
+    """PD motor-space controller with the study's friction compensation and optional feedforward.
+
+    Subclasses choose the feedforward mass (:meth:`feedforward_mass`). See the module notes for the
+    control law and sign conventions.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+        The controller's model of the robot: fixed exit points, the platform's mass.
+    trajectory : DesiredTrajectory
+        Desired motion; sampled once on the control grid ``k · period`` at construction (as a
+        trajectory generator would), and at ``t`` directly for calls off that grid.
+    gains : ControlParameters, optional
+        Default ``robot.control`` (the robot file's ``control`` section).
+
+    Attributes
+    ----------
+    telemetry : dict
+        After each call: ``tau_pd``, ``tau_ff``, ``tau_friction`` (m,) in N·m, ``q_desired`` (m,)
+        rad, and for the controllers with feedforward ``feedforward_mass`` (kg); PDFFRT adds
+        ``mass_estimate`` (kg, filtered), ``mass_raw`` (kg) and ``com_estimate`` (2,) m.
+    """
+
+    name: ClassVar[str] = "PD"
+
+    def __init__(
+        self,
+        robot: ParallelRobot,
+        trajectory: DesiredTrajectory,
+        gains: ControlParameters | None = None,
+    ) -> None:
+        params = gains if gains is not None else getattr(robot, "control", None)
+        if params is None:
+            raise CableRobotError(
+                f"robot {robot.name!r} has no `control` section and no gains were given; "
+                "expected ControlParameters (kp, kd, friction, estimator)"
+            )
+        self.robot = robot
+        self.gains: ControlParameters = params
+        self.trajectory = trajectory
+        self._a = np.ascontiguousarray(robot.exit_points)
+        self._b = np.ascontiguousarray(robot.anchor_points)
+        self._k = params.transmission
+        period = params.period
+        count = int(math.floor(trajectory.duration / period + 1e-9)) + 1
+        times = np.arange(count) * period
+        s = trajectory.sample(times)
+        self._grid_pose = np.ascontiguousarray(s.pose, dtype=float)
+        self._grid_twist = np.ascontiguousarray(s.twist, dtype=float)
+        self._grid_accel = np.ascontiguousarray(s.twist_rate, dtype=float)
+        self.l_zero = robot.cable_lengths(self._grid_pose[0])
+        self.telemetry: dict[str, float | FloatArray] = {}
+
+    def reset(self, initial_motor_angles: FloatArray | None = None) -> None:
+        """Start a new run (clears the telemetry; PDFFRT also restarts its estimator)."""
+        self.telemetry = {}
+
+    def desired(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Desired pose, twist ``[ṗ ; ω]`` and ``[p̈ ; ω̇]`` at time ``t`` (s).
+
+        Before 0 and after the trajectory's end the first / last sample is held.
+        """
+        period = self.gains.period
+        k = round(t / period)
+        if 0 <= k < self._grid_pose.shape[0] and abs(t - k * period) < 1e-9:
+            return self._grid_pose[k], self._grid_twist[k], self._grid_accel[k]
+        s = self.trajectory.sample(min(max(t, 0.0), self.trajectory.duration))
+        return (
+            np.asarray(s.pose, dtype=float),
+            np.asarray(s.twist, dtype=float),
+            np.asarray(s.twist_rate, dtype=float),
+        )
+
+    def feedforward_mass(self, w: FloatArray, tensions: FloatArray) -> float | None:
+        """Mass (kg) used in eq. 15, or None for no feedforward (PD)."""
+        return None
+
+    def __call__(self, t: float, measurements: MotorMeasurements) -> FloatArray:
+        """Motor torques ``(m,)`` (N·m, positive unwinding) for the measurements at time ``t`` (s)."""
+        g = self.gains
+        pose, twist, accel = self.desired(t)
+        lengths, w = single_pose_geometry(self._a, self._b, pose)
+        q = measurements.motor_angles
+        qdot = measurements.motor_speeds
+        q_d = (lengths - self.l_zero) / self._k
+        qdot_d = -(w.T @ twist) / self._k
+        tau_pd = g.kp * (q_d - q) + g.kd * (qdot_d - qdot)
+        tau_f = g.coulomb_friction * np.clip(qdot / g.friction_speed_band, -1.0, 1.0)
+        tau_f += g.viscous_friction * qdot
+        mass = self.feedforward_mass(w, measurements.tensions)
+        if mass is None:
+            tau_ff = np.zeros_like(tau_pd)
+        else:
+            tau_ff = -self._k * mass * pseudo_inverse_apply(w, accel - GRAVITY_6)
+            self.telemetry["feedforward_mass"] = mass
+        self.telemetry["tau_pd"] = tau_pd
+        self.telemetry["tau_ff"] = tau_ff
+        self.telemetry["tau_friction"] = tau_f
+        self.telemetry["q_desired"] = q_d
+        out: FloatArray = tau_pd + tau_f + tau_ff
+        return out
+
+
+class PDController(MotorSpaceController):
+    """PD in motor space with friction compensation (the study's §4, Fig. 6); no feedforward."""
+
+    name = "PD"
+
+
+class PDFFController(MotorSpaceController):
+    """PD + feedforward of eq. 15 with the platform's own mass (``robot.platform.mass``), Fig. 7."""
+
+    name = "PDFF"
+
+    def feedforward_mass(self, w: FloatArray, tensions: FloatArray) -> float | None:
+        return float(self.robot.platform.mass)
+
+
+class PDFFPlusController(MotorSpaceController):
+    """PD + feedforward with the true total mass (the study's "PDFF+", the ideal reference).
+
+    Parameters
+    ----------
+    robot, trajectory, gains
+        As in :class:`MotorSpaceController`.
+    mass : float
+        The true mass of the platform and its load (kg), > 0.
+    """
+
+    name = "PDFF+"
+
+    def __init__(
+        self,
+        robot: ParallelRobot,
+        trajectory: DesiredTrajectory,
+        gains: ControlParameters | None = None,
+        *,
+        mass: float,
+    ) -> None:
+        if not mass > 0.0:
+            raise CableRobotError(f"PDFF+ needs the true mass > 0 kg, got {mass}")
+        super().__init__(robot, trajectory, gains)
+        self.mass = float(mass)
+
+    def feedforward_mass(self, w: FloatArray, tensions: FloatArray) -> float | None:
+        return self.mass
+
+
+class PDFFRTController(MotorSpaceController):
+    """PD + feedforward with the real-time payload estimate (the study's PDFFRT, Fig. 12).
+
+    Every call runs :class:`~cablerobot.parallel.control.estimation.RealTimePayloadEstimator` on
+    the measured tensions with ``W`` at the desired pose (fixed exit points, as in the study) and
+    uses the filtered mass in eq. 15.
+    """
+
+    name = "PDFFRT"
+
+    def __init__(
+        self,
+        robot: ParallelRobot,
+        trajectory: DesiredTrajectory,
+        gains: ControlParameters | None = None,
+    ) -> None:
+        super().__init__(robot, trajectory, gains)
+        self.estimator = RealTimePayloadEstimator(
+            period=self.gains.period, time_constant=self.gains.estimator_time_constant
+        )
+
+    def reset(self, initial_motor_angles: FloatArray | None = None) -> None:
+        super().reset(initial_motor_angles)
+        self.estimator.reset()
+
+    def feedforward_mass(self, w: FloatArray, tensions: FloatArray) -> float | None:
+        state = self.estimator.update(w, tensions)
+        self.telemetry["mass_estimate"] = float(state[0])
+        self.telemetry["mass_raw"] = self.estimator.raw_mass
+        self.telemetry["com_estimate"] = state[1:] / state[0]
+        return float(state[0])
+
+
+#: The controllers by the study's names.
+CONTROLLERS: dict[str, type[MotorSpaceController]] = {
+    "PD": PDController,
+    "PDFF": PDFFController,
+    "PDFFRT": PDFFRTController,
+    "PDFF+": PDFFPlusController,
+}
+
+
+def make_controller(
+    name: str,
+    robot: ParallelRobot,
+    trajectory: DesiredTrajectory,
+    *,
+    gains: ControlParameters | None = None,
+    true_mass: float | None = None,
+) -> MotorSpaceController:
+    """Build a controller by its study name (``PD``, ``PDFF``, ``PDFFRT``, ``PDFF+``).
+
+    ``true_mass`` (kg) is required by ``PDFF+`` and ignored by the others.
+    """
+    if name not in CONTROLLERS:
+        raise CableRobotError(f"unknown controller {name!r}; expected one of {sorted(CONTROLLERS)}")
+    if name == "PDFF+":
+        if true_mass is None:
+            raise CableRobotError("controller 'PDFF+' needs the true mass (true_mass, kg)")
+        return PDFFPlusController(robot, trajectory, gains, mass=true_mass)
+    return CONTROLLERS[name](robot, trajectory, gains)
