@@ -68,7 +68,9 @@ def test_fast_geometry_matches_the_batched_model(
     caroca: ParallelRobot, rng: np.random.Generator
 ) -> None:
     for _ in range(20):
-        pose = np.r_[rng.uniform(-0.3, 0.3, 3) + [0, 0, 1.0], rng.uniform(-0.3, 0.3, 3)]
+        pose = np.r_[
+            rng.uniform(-0.3, 0.3, 3) + np.array([0.0, 0.0, 1.0]), rng.uniform(-0.3, 0.3, 3)
+        ]
         lengths, w = single_pose_geometry(caroca.exit_points, caroca.anchor_points, pose)
         geo = caroca.inverse_geometry(pose)
         np.testing.assert_allclose(lengths, geo.lengths, atol=1e-12)
@@ -92,9 +94,7 @@ def test_on_track_pd_torque_is_zero_and_feedforward_holds_the_platform(
     assert np.all(tau < 0.0)  # holding a load takes a winding (negative) torque, Fig. 16
     tensions = -tau / caroca.control.transmission  # type: ignore[union-attr]
     w = caroca.wrench_matrix(START)
-    np.testing.assert_allclose(
-        w @ tensions + caroca.gravity_wrench(START), 0.0, atol=1e-8
-    )
+    np.testing.assert_allclose(w @ tensions + caroca.gravity_wrench(START), 0.0, atol=1e-8)
     assert ff.telemetry["feedforward_mass"] == 366.0
 
 
@@ -121,9 +121,10 @@ def test_desired_motor_speed_is_the_derivative_of_the_desired_angle(
     tau = ctrl(0.5, zero)  # ≈ Kd q̇_d
     k = gains.transmission
     h = 1e-5
-    fd = (caroca.cable_lengths(traj.sample(0.5 + h).pose) - caroca.cable_lengths(
-        traj.sample(0.5 - h).pose
-    )) / (2 * h * k)
+    fd = (
+        caroca.cable_lengths(traj.sample(0.5 + h).pose)
+        - caroca.cable_lengths(traj.sample(0.5 - h).pose)
+    ) / (2 * h * k)
     np.testing.assert_allclose(tau, fd, rtol=1e-6, atol=1e-6)
 
 

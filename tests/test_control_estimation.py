@@ -17,7 +17,6 @@ from cablerobot.parallel.control.estimation import (
 from cablerobot.parallel.control.pulleys import (
     Pulleys,
     pulley_forward_geometry,
-    pulley_geometry,
 )
 from cablerobot.spatial import euler_rate_matrix, rpy_to_matrix
 
@@ -116,7 +115,7 @@ def test_full_estimator_needs_tilt_for_z(caroca: ParallelRobot, rng: np.random.G
 
 
 def test_full_estimator_checks_shapes(caroca: ParallelRobot) -> None:
-    w = caroca.wrench_matrix(np.zeros((3, 6)) + [0, 0, 1.3, 0, 0, 0])
+    w = caroca.wrench_matrix(np.tile([0.0, 0.0, 1.3, 0.0, 0.0, 0.0], (3, 1)))
     with pytest.raises(ShapeError, match="one rotation per pose"):
         estimate_payload_full(w, np.ones((3, 8)), np.eye(3)[None].repeat(2, axis=0))
     with pytest.raises(ShapeError, match="tensions"):

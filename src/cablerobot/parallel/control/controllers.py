@@ -158,7 +158,7 @@ class MotorSpaceController:
         self._b = np.ascontiguousarray(robot.anchor_points)
         self._k = params.transmission
         period = params.period
-        count = int(math.floor(trajectory.duration / period + 1e-9)) + 1
+        count = math.floor(trajectory.duration / period + 1e-9) + 1
         times = np.arange(count) * period
         s = trajectory.sample(times)
         self._grid_pose = np.ascontiguousarray(s.pose, dtype=float)

@@ -223,7 +223,7 @@ def pulley_forward_geometry(
         raise ShapeError(f"Expected `lengths` to have shape (n, {m}), got {target.shape}")
     x = np.array(np.broadcast_to(as_float_array(guess, "guess", (6,)), (target.shape[0], 6)))
     step_max = np.inf
-    for iteration in range(1, max_iterations + 1):
+    for _ in range(max_iterations):
         geo = pulleys.geometry(anchor_points, x)
         res = geo.lengths - target
         jac = np.einsum("nmi,nij->nmj", geo.jacobian[..., 3:], euler_rate_matrix(x[:, 3:]))
