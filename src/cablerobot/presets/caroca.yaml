@@ -52,22 +52,24 @@ control:
   period: 0.01
   # kp (N m/rad, motor side): chosen so that the PD alone holds the EMPTY platform within 40 mm of
   #   the test path at standstill (largest static sag along A-B-C-D-E, predicted from
-  #   (kp (r/R)^2 W W^T) dx = w_g: 40.2 mm at kp = 0.10). That static stiffness is the PD's accuracy
-  #   criterion "with the MP alone"; a stiffer loop excites the cables' axial modes more with the
-  #   encoder quantisation. Consequence, not a target: about 54 mm static RMS sag at 615 kg.
+  #   (kp (r/R)^2 W W^T) dx = w_g: 40.2 mm at kp = 0.10), the PD's accuracy criterion "with the MP
+  #   alone". A consequence, not a target: 54 mm static RMS sag along the path at 615 kg.
   kp: 0.10
-  # kd (N m s/rad): damping ratio about 1 of the vertical mode with the empty platform, motor-side
-  #   inertia J = J_d + m (R/r)^2 / sum(u_z^2): kd = 2 sqrt(kp J).
-  kd: 0.04
+  # kd (N m s/rad): damping ratio 1 of the vertical mode with the empty platform, with the
+  #   motor-side inertia J = J_d + m (R/r)^2 / sum(u_z^2) = 0.0023-0.0024 kg m^2 along the path
+  #   (J_d = 0.002 kg m^2, drives section): kd = 2 sqrt(kp J) = 0.030-0.031.
+  kd: 0.03
   # The controller's model of the transmission: the study's winch (120 mm diameter) and gearbox.
   winch_radius: 0.06
   reduction: 40.0
-  # Friction compensation (eq. 14): the drive model's nominal friction, as an identification on the
-  #   robot would give it.
+  # Friction compensation (eq. 14), "identified separately for each motor" in the study: here 80 %
+  #   of the drive model's nominal friction (0.25 N m, 0.0015 N m s/rad), i.e. an identification
+  #   that under-estimates by 20 %, on the safe side (over-compensating Coulomb friction makes a
+  #   motor at rest limit-cycle); the PD corrects the rest.
   coulomb_friction: 0.2
-  viscous_friction: 0.001
-  # sign(q_dot) of eq. 14 is a ramp below 1 rad/s (motor side; 1.5 mm/s of cable), above the
-  #   speed noise of the encoder difference.
+  viscous_friction: 0.0012
+  # sign(q_dot) of eq. 14 is a ramp below 1 rad/s (motor side; 1.5 mm/s of cable): about 100 times
+  #   the speed quantum of the encoder difference (2 pi / 65 536 per 10 ms = 0.0096 rad/s).
   friction_speed_band: 1.0
   # Low-pass filter of the payload estimate: 0.25 s, so that a 40 % mass step settles within 2 %
   #   in about 3.5 tau = 0.9 s (< 2 s after the M2 drop) while averaging the tension noise.
