@@ -23,6 +23,7 @@ from cablerobot.errors import CableRobotError
 COMMAND_MODULES = [
     "cablerobot.cli.parallel",
     "cablerobot.cli.reproduce",
+    "cablerobot.cli.simulate",
     "cablerobot.cli.demo",
 ]
 

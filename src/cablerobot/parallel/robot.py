@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -15,6 +15,11 @@ from numpy.typing import ArrayLike
 from cablerobot.parallel import geometry
 from cablerobot.parallel.forward import ForwardGeometryResult, ForwardGeometrySolver
 from cablerobot.spatial import FloatArray
+
+if TYPE_CHECKING:
+    from cablerobot.parallel.simulation.cables import CableParameters, PulleyParameters
+    from cablerobot.parallel.simulation.drives import DriveParameters
+    from cablerobot.parallel.simulation.sensors import SensorParameters
 
 
 def _frozen(values: ArrayLike) -> FloatArray:
@@ -95,6 +100,14 @@ class ParallelRobot:
     description: str = ""
     source: str = ""
     # --- simulation attributes (drives, cable model, pulleys, sensors) go here ---
+    #: Winch drives (:mod:`cablerobot.parallel.simulation.drives`); None if the file has none.
+    drives: DriveParameters | None = None
+    #: Elastic cable model (:mod:`cablerobot.parallel.simulation.cables`).
+    cable_model: CableParameters | None = None
+    #: Swivel pulleys at the exit points; None: fixed exit points.
+    pulleys: PulleyParameters | None = None
+    #: Encoders and dynamometers (:mod:`cablerobot.parallel.simulation.sensors`).
+    sensors: SensorParameters | None = None
 
     # --- control attributes go here ---
 

@@ -27,7 +27,7 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from annotated_types import Len
-from pydantic import Field
+from pydantic import Field, Strict
 
 from cablerobot.errors import Problem, RobotFileError
 from cablerobot.parallel.robot import Cable, ParallelRobot, Platform, _frozen
@@ -63,6 +63,61 @@ class PlatformSpec(StrictModel):
     inertia: Mat3
 
 
+#: One value for every cable, or a list of one value per cable.
+PerCablePositive = PositiveFinite | list[PositiveFinite]
+PerCableNonNegative = NonNegativeFinite | list[NonNegativeFinite]
+PositiveInt = Annotated[int, Strict(), Field(gt=0)]
+Range2 = Annotated[list[Finite], Len(2, 2)]
+
+
+class DrivesSpec(StrictModel):
+    """The ``drives`` section: winch drives, reflected to the motor side (SI)."""
+
+    reduction: PositiveFinite
+    winch_radius: PositiveFinite
+    inertia: PerCablePositive
+    nominal_torque: PositiveFinite
+    peak_torque: PositiveFinite
+    speed_limit: PositiveFinite
+    coulomb_friction: PerCableNonNegative
+    viscous_friction: PerCableNonNegative
+
+
+class CableModelSpec(StrictModel):
+    """The ``cable_model`` section: elastic unilateral cables."""
+
+    axial_stiffness: PerCablePositive
+    axial_damping: PerCableNonNegative
+    routing_length: PerCableNonNegative
+
+
+class PulleysSpec(StrictModel):
+    """The ``pulleys`` section: swivel pulleys at the exit points."""
+
+    radius: PerCableNonNegative
+    axis: Vec3 | list[Vec3]
+    reference: Literal["home_pose", "swivel_axis"] = "home_pose"
+
+
+class DynamometerSpec(StrictModel):
+    """``sensors.dynamometer``."""
+
+    full_scale: PositiveFinite
+    current_range: Range2
+    adc_range: Range2
+    adc_bits: Annotated[int, Strict(), Field(ge=1, le=32)]
+    noise_std: NonNegativeFinite
+    gain_error_std: NonNegativeFinite
+    offset_error_std: NonNegativeFinite
+
+
+class SensorsSpec(StrictModel):
+    """The ``sensors`` section."""
+
+    encoder_counts_per_revolution: PositiveInt
+    dynamometer: DynamometerSpec
+
+
 class ParallelRobotSpec(StrictModel):
     """A whole parallel-robot file."""
 
@@ -73,6 +128,10 @@ class ParallelRobotSpec(StrictModel):
     cables: list[CableSpec]
     platform: PlatformSpec
     # --- simulation sections (drives, cable model, pulleys, sensors) go here ---
+    drives: DrivesSpec | None = None
+    cable_model: CableModelSpec | None = None
+    pulleys: PulleysSpec | None = None
+    sensors: SensorsSpec | None = None
 
     # --- control section goes here ---
 
@@ -130,7 +189,125 @@ def _semantic_problems(spec: ParallelRobotSpec) -> list[Problem]:
                 Problem(f"cables[{i}].name", f"{name!r} is also the name of cables[{names[name]}]")
             )
         names.setdefault(name, i)
+    problems.extend(_simulation_problems(spec))
     return problems
+
+
+def _per_cable(
+    value: float | list[float], m: int, path: str, problems: list[Problem]
+) -> np.ndarray:
+    """Broadcast a scalar-or-list field to ``(m,)``, recording a length mismatch."""
+    if isinstance(value, list):
+        if len(value) != m:
+            problems.append(
+                Problem(path, f"got {len(value)} values; expected 1 or {m} (one per cable)")
+            )
+            return np.full(m, float(value[0]) if value else 0.0)
+        return np.array(value, dtype=float)
+    return np.full(m, float(value))
+
+
+def _axes(value: list[float] | list[list[float]], m: int, problems: list[Problem]) -> np.ndarray:
+    arr = np.array(value, dtype=float)
+    if arr.ndim == 1:
+        arr = np.tile(arr, (m, 1))
+    elif arr.shape[0] != m:
+        problems.append(
+            Problem("pulleys.axis", f"got {arr.shape[0]} axes; expected 1 or {m} (one per cable)")
+        )
+        arr = np.tile(arr[0], (m, 1))
+    norm = np.linalg.norm(arr, axis=1)
+    if np.any(norm < 1e-9):
+        problems.append(Problem("pulleys.axis", "a swivel axis is zero; expected a direction"))
+        norm = np.where(norm < 1e-9, 1.0, norm)
+    out: np.ndarray = arr / norm[:, None]
+    return out
+
+
+def _simulation_problems(spec: ParallelRobotSpec) -> list[Problem]:
+    problems: list[Problem] = []
+    if spec.drives is not None and spec.drives.peak_torque < spec.drives.nominal_torque:
+        problems.append(
+            Problem(
+                "drives.peak_torque",
+                f"{spec.drives.peak_torque} N m is below nominal_torque "
+                f"{spec.drives.nominal_torque} N m; expected peak >= nominal",
+            )
+        )
+    if spec.sensors is not None:
+        d = spec.sensors.dynamometer
+        for name, rng in (("current_range", d.current_range), ("adc_range", d.adc_range)):
+            if not rng[0] < rng[1]:
+                problems.append(
+                    Problem(
+                        f"sensors.dynamometer.{name}", f"{rng}; expected [low, high], low < high"
+                    )
+                )
+    scratch: list[Problem] = []
+    _build_simulation(spec, scratch)
+    problems.extend(scratch)
+    return problems
+
+
+def _build_simulation(spec: ParallelRobotSpec, problems: list[Problem]) -> dict[str, Any]:
+    """The simulation attributes of the robot (None where a section is absent)."""
+    from cablerobot.parallel.simulation.cables import CableParameters, PulleyParameters
+    from cablerobot.parallel.simulation.drives import DriveParameters
+    from cablerobot.parallel.simulation.sensors import DynamometerParameters, SensorParameters
+
+    m = len(spec.cables)
+    out: dict[str, Any] = {"drives": None, "cable_model": None, "pulleys": None, "sensors": None}
+    if spec.drives is not None:
+        d = spec.drives
+        out["drives"] = DriveParameters(
+            reduction=d.reduction,
+            winch_radius=d.winch_radius,
+            inertia=_frozen(_per_cable(d.inertia, m, "drives.inertia", problems)),
+            nominal_torque=d.nominal_torque,
+            peak_torque=d.peak_torque,
+            speed_limit=d.speed_limit,
+            coulomb_friction=_frozen(
+                _per_cable(d.coulomb_friction, m, "drives.coulomb_friction", problems)
+            ),
+            viscous_friction=_frozen(
+                _per_cable(d.viscous_friction, m, "drives.viscous_friction", problems)
+            ),
+        )
+    if spec.cable_model is not None:
+        c = spec.cable_model
+        out["cable_model"] = CableParameters(
+            axial_stiffness=_frozen(
+                _per_cable(c.axial_stiffness, m, "cable_model.axial_stiffness", problems)
+            ),
+            axial_damping=_frozen(
+                _per_cable(c.axial_damping, m, "cable_model.axial_damping", problems)
+            ),
+            routing_length=_frozen(
+                _per_cable(c.routing_length, m, "cable_model.routing_length", problems)
+            ),
+        )
+    if spec.pulleys is not None:
+        out["pulleys"] = PulleyParameters(
+            radius=_frozen(_per_cable(spec.pulleys.radius, m, "pulleys.radius", problems)),
+            axes=_frozen(_axes(spec.pulleys.axis, m, problems)),
+            reference=spec.pulleys.reference,
+        )
+    if spec.sensors is not None:
+        dy = spec.sensors.dynamometer
+        out["sensors"] = SensorParameters(
+            encoder_counts_per_revolution=spec.sensors.encoder_counts_per_revolution,
+            dynamometer=DynamometerParameters(
+                full_scale=dy.full_scale,
+                current_min=dy.current_range[0],
+                current_max=dy.current_range[1],
+                adc_range=(dy.adc_range[0], dy.adc_range[1]),
+                adc_bits=dy.adc_bits,
+                noise_std=dy.noise_std,
+                gain_error_std=dy.gain_error_std,
+                offset_error_std=dy.offset_error_std,
+            ),
+        )
+    return out
 
 
 def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
@@ -181,5 +358,6 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
         description=spec.description.strip(),
         source=origin,
         # --- simulation fields ---
+        **_build_simulation(spec, []),
         # --- control fields ---
     )

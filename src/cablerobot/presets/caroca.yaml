@@ -42,5 +42,69 @@ platform:
     - [0.0, 0.0, 137.3]
 
 # --- simulation sections (drives, cable model, pulleys, sensors) ---
+# Used by the simulator (cablerobot.parallel.simulation); the controllers' model ignores them except
+# for the winch radius and reduction. Values the study does not give are our choice, each reasoned.
+drives:
+  # Two-stage gearbox of reduction 40 onto 120 mm winches (Picard 2018, section 2.1).
+  reduction: 40.0
+  winch_radius: 0.06
+  # Motor + gearbox + winch reflected to the motor (kg m^2): rotor of a ~15 N m, 2200 rpm
+  # synchronous servo motor ~1.8e-3 (catalogue values of that class are 1.5e-3 to 2e-3), gearbox
+  # ~1.5e-4, winch drum (~12 kg, 0.06 m) 0.5*12*0.06^2/40^2 = 1.4e-5 -> 2.0e-3. Reflected to the
+  # cable this is J_d (r/R)^2 = 890 kg per drive, so the drives dominate the axial dynamics.
+  inertia: 2.0e-3
+  # B&R synchronous motors, nominal torque 15.34 N m and speed 2200 rpm (Picard 2018).
+  nominal_torque: 15.34
+  # Peak torque: 3 x nominal, the usual short-time rating of servo motors of this class (our choice).
+  peak_torque: 46.0
+  # 2200 rpm = 2200 * 2 pi / 60 = 230.38 rad/s (motor side).
+  speed_limit: 230.38
+  # Friction of the form of eq. 14 (motor side). Coulomb 0.25 N m (1.6 % of nominal torque, i.e.
+  # 167 N of cable tension: motor, two-stage gearbox and winch bearings); viscous 1.5e-3 N m s/rad
+  # (0.35 N m at 2200 rpm). Our choice: the study identifies them per motor but gives no values.
+  coulomb_friction: 0.25
+  viscous_friction: 1.5e-3
+
+cable_model:
+  # Steel wire rope, 8 mm diameter (breaking load ~40 kN, > 4 x the 9200 N tension limit): metallic
+  # area ~0.4 d^2 = 25.6 mm^2, effective rope modulus ~100 GPa -> EA = 2.5e6 N (our choice).
+  axial_stiffness: 2.5e+6
+  # Kelvin-Voigt damping c_A (N s, force per unit strain rate; damping coefficient c_A / l).
+  # 5000 N s gives the 366 kg platform's vertical mode at C (~8 Hz) about 5 % damping, so that an
+  # oscillation dies out in ~2 s as after the study's M2 drop (Fig. 11). Our choice.
+  axial_damping: 5000.0
+  # Cable between the winch at the foot of a post and the pulley at its top (~3.2 m), which
+  # stretches too: stiffness EA / (L0 + 3.2 m). Our assumption about CAROCA's routing.
+  routing_length: 3.2
+
+pulleys:
+  # 2-DoF swivel pulleys of 150 mm radius (Picard 2018, section 5.2). The cable arrives from the
+  # winch going up the post (swivel axis vertical, +z) and meets the pulley at exit_point; the pulley
+  # turns about that axis to face the platform, and the cable leaves it tangentially at a point that
+  # moves with the platform (cablerobot.parallel.simulation.cables).
+  radius: 0.15
+  axis: [0.0, 0.0, 1.0]
+  # exit_point A_i is where the cable leaves the pulley with the platform at home_pose (C, the
+  # workspace centre): the controllers' fixed-exit model is exact there, as after identifying the
+  # exit points at the centre, and wrong elsewhere by the pulley's motion. ("swivel_axis" would put
+  # A_i on the swivel axis instead, a constant offset of up to 2 x 150 mm on every cable.)
+  reference: home_pose
+
+sensors:
+  # Motor encoder: 2^16 counts per motor turn (0.096 mrad, i.e. 0.14 um of cable). Our choice.
+  encoder_counts_per_revolution: 65536
+  dynamometer:
+    # Tractel dynamometers: 4-20 mA proportional to 0-25 000 N (Picard 2018, section 2.1).
+    full_scale: 25000.0
+    current_range: [4.0, 20.0]
+    # Read by a 16-bit 0-20 mA analog input (0.48 N per count). Our choice.
+    adc_range: [0.0, 20.0]
+    adc_bits: 16
+    # White noise 10 N (0.04 % of full scale) on each reading. Our choice.
+    noise_std: 10.0
+    # Calibrated on 0-5000 N against a reference dynamometer (Picard 2018): residual gain error
+    # 0.5 % and offset 5 N (one standard deviation, drawn once per sensor from the seed). Our choice.
+    gain_error_std: 0.005
+    offset_error_std: 5.0
 
 # --- control section ---

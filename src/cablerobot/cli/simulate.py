@@ -1,0 +1,175 @@
+"""``cablerobot simulate``: one closed-loop simulation, its result file and figures."""
+
+from __future__ import annotations
+
+import math
+import sys
+from typing import Any
+
+import click
+
+from cablerobot.cli.common import echo_json, json_option, parallel_robot
+from cablerobot.errors import CableRobotError
+
+#: Plate thickness and width of the payloads ``--payload`` adds (m): steel plates held flat under
+#: the platform, as the study's M1 and M2 picked by magnets.
+PLATE_THICKNESS = 0.03
+PLATE_WIDTH = 1.2
+
+
+def _load_trajectory(name: str) -> Any:
+    try:
+        from cablerobot.trajectory import load_trajectory
+    except ImportError as exc:  # pragma: no cover - until the trajectory module is merged
+        raise CableRobotError(
+            f"trajectory {name!r}: cablerobot.trajectory is not available"
+        ) from exc
+    return load_trajectory(name)
+
+
+@click.command()
+@click.argument("robot")
+@click.option(
+    "--trajectory", "trajectory_name", required=True, help="Trajectory preset, e.g. caroca-test."
+)
+@click.option(
+    "--payload",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    help="Mass of a steel plate carried under the platform (kg); 0 for none.",
+)
+@click.option(
+    "--pick-at",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    help="Time the payload is picked (s).",
+)
+@click.option(
+    "--drop-at",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Time the payload is released (s).",
+)
+@click.option(
+    "--controller",
+    "controller_name",
+    default="motor-pd",
+    show_default=True,
+    help="Controller name.",
+)
+@click.option(
+    "--seed", type=int, default=0, show_default=True, help="Seed of the sensor errors and noise."
+)
+@click.option(
+    "--no-pulleys", is_flag=True, help="Fixed exit points in the plant (no swivel pulleys)."
+)
+@click.option(
+    "--dt",
+    type=click.FloatRange(min=0.0, min_open=True, max=1e-3),
+    default=1e-3,
+    show_default=True,
+    help="Physics step (s).",
+)
+@click.option(
+    "--control-period",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=0.01,
+    show_default=True,
+    help="Control period (s).",
+)
+@click.option(
+    "--duration",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="Simulated time (s); default the trajectory's.",
+)
+@click.option(
+    "--out", "out", required=True, type=click.Path(file_okay=False), help="Output folder."
+)
+@json_option
+def simulate(
+    robot: str,
+    trajectory_name: str,
+    payload: float,
+    pick_at: float,
+    drop_at: float | None,
+    controller_name: str,
+    seed: int,
+    no_pulleys: bool,
+    dt: float,
+    control_period: float,
+    duration: float | None,
+    out: str,
+    as_json: bool,
+) -> None:
+    """Simulate ROBOT along a trajectory under a controller; write DIR/result.npz, DIR/metrics.json
+    and the figures DIR/overview.png, DIR/tensions.png, DIR/pose.png."""
+    from cablerobot.outputs import atomic_write_json, staged_directory
+    from cablerobot.parallel.simulation import Simulator, steel_plate
+    from cablerobot.parallel.simulation.controllers import make_controller
+    from cablerobot.parallel.simulation.interface import ControllerSetup
+
+    r = parallel_robot(robot)
+    traj = _load_trajectory(trajectory_name)
+    payloads = []
+    if payload > 0.0:
+        payloads.append(
+            steel_plate(
+                "payload",
+                mass=payload,
+                thickness=PLATE_THICKNESS,
+                width=PLATE_WIDTH,
+                top=float(r.anchor_points[:, 2].min()),
+                attach_time=pick_at,
+                release_time=math.inf if drop_at is None else drop_at,
+            )
+        )
+    sim = Simulator(
+        r,
+        payloads=payloads,
+        pulleys=not no_pulleys,
+        dt=dt,
+        control_period=control_period,
+        seed=seed,
+    )
+    setup = ControllerSetup(
+        robot=r,
+        trajectory=traj,
+        control_period=control_period,
+        true_mass=sim.body_at(0.0).mass,
+    )
+    controller = make_controller(controller_name, setup)
+    with click.progressbar(length=1000, label="simulating", file=sys.stderr) as bar:
+        state = {"shown": 0}
+
+        def progress(done: int, total: int) -> None:
+            target = int(1000 * done / total)
+            bar.update(target - state["shown"])
+            state["shown"] = target
+
+        result = sim.run(
+            traj,
+            controller,
+            duration=duration,
+            progress=progress,
+            controller_name=controller_name,
+            trajectory_name=trajectory_name,
+        )
+    metrics = result.metrics()
+    with staged_directory(out) as stage:
+        result.save(stage / "result.npz")
+        atomic_write_json(stage / "metrics.json", {"metadata": result.metadata, "metrics": metrics})
+        figures = result.write_figures(stage)
+    files = ["result.npz", "metrics.json", *(p.name for p in figures)]
+    if as_json:
+        echo_json({"out": out, "files": files, "metrics": metrics})
+        return
+    click.echo(result.summary())
+    click.echo(f"wrote {', '.join(files)} to {out}")
+
+
+def register(group: click.Group) -> None:
+    """Add ``simulate`` to the ``cablerobot`` group."""
+    group.add_command(simulate)

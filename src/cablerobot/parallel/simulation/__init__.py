@@ -1,0 +1,66 @@
+"""Closed-loop simulation of cable-driven parallel robots.
+
+The state layout and the controller interface are written down once, in
+:mod:`~cablerobot.parallel.simulation.interface`. Modules: :mod:`.drives` (winch drives),
+:mod:`.cables` (elastic unilateral cables, swivel pulleys), :mod:`.sensors` (encoders,
+dynamometers), :mod:`.payloads`, :mod:`.plant` (the simulated robot), :mod:`.simulator` (the loop),
+:mod:`.result` (time series, summary, figures, one-file save/load), :mod:`.pd` (the default
+motor-space PD controller) and :mod:`.controllers` (controllers by name, for the CLI).
+"""
+
+from cablerobot.parallel.simulation.cables import (
+    CableParameters,
+    PulleyGeometry,
+    PulleyParameters,
+    cable_tensions,
+    pulley_geometry,
+)
+from cablerobot.parallel.simulation.drives import DriveParameters
+from cablerobot.parallel.simulation.interface import (
+    Controller,
+    ControllerFactory,
+    ControllerSetup,
+    Measurements,
+    Trajectory,
+)
+from cablerobot.parallel.simulation.payloads import Body, Payload, composite_body, steel_plate
+from cablerobot.parallel.simulation.pd import MotorPD
+from cablerobot.parallel.simulation.plant import Plant, PlantGeometry, SimulationSetupError
+from cablerobot.parallel.simulation.result import SimulationResult
+from cablerobot.parallel.simulation.sensors import (
+    DynamometerParameters,
+    Dynamometers,
+    Encoders,
+    SensorParameters,
+)
+from cablerobot.parallel.simulation.simulator import Simulator, homing_tensions, simulate
+
+__all__ = [
+    "Body",
+    "CableParameters",
+    "Controller",
+    "ControllerFactory",
+    "ControllerSetup",
+    "DriveParameters",
+    "DynamometerParameters",
+    "Dynamometers",
+    "Encoders",
+    "Measurements",
+    "MotorPD",
+    "Payload",
+    "Plant",
+    "PlantGeometry",
+    "PulleyGeometry",
+    "PulleyParameters",
+    "SensorParameters",
+    "SimulationResult",
+    "SimulationSetupError",
+    "Simulator",
+    "Trajectory",
+    "cable_tensions",
+    "composite_body",
+    "homing_tensions",
+    "pulley_geometry",
+    "simulate",
+    "steel_plate",
+]

@@ -1,0 +1,166 @@
+"""The simulator's state layout and the controller interface, written down once.
+
+Conventions (shared by the simulator and every controller)
+----------------------------------------------------------
+All values SI (m, rad, kg, N, N·m, s); cables in the robot's order, arrays ``(m,)``.
+
+* Motor angle ``q`` (rad, motor side): positive ``q̇`` *unwinds* the cable. The unwound length is
+  ``l_unwound = l_zero + (R / r) q`` with winch radius ``R`` and reduction ``r``; ``q = 0`` at
+  homing, where ``l_zero`` is the controllers' model length (fixed exit points) at the trajectory's
+  start pose.
+* Motor torque ``τ`` (N·m, motor side) is positive in the unwinding direction. Each drive obeys
+  ``J_d q̈ = τ + (R / r) t − F_c sign(q̇) − F_v q̇`` with ``t ≥ 0`` the cable tension and ``J_d`` the
+  motor + gearbox + winch inertia reflected to the motor. Holding a load therefore needs a negative
+  torque (the study's Fig. 16: "torque is negative when winding").
+* Feedforward (eq. 15) in this convention: ``t_FF = m_p W⁺ (ẍ_d − g)`` with
+  ``g = [0, 0, −9.81, 0, 0, 0]`` and ``τ_FF = −(R / r) t_FF``. (The paper writes
+  ``τ_FF = m_p R W⁺ (Ẍ_d + g) / r`` with its own signs for g and τ; the two agree once its g points
+  up and its torque is positive when winding.)
+
+Simulator state (one physics step ``dt`` ≤ 1 ms, semi-implicit Euler)
+---------------------------------------------------------------------
+``position (3,)``
+    P in Fb (m).
+``orientation (4,)``
+    unit quaternion ``[w, x, y, z]`` of ``bRp`` (reported as roll, pitch, yaw).
+``velocity (3,)``
+    ṗ in Fb (m/s).
+``angular_velocity (3,)``
+    ω in Fb (rad/s).
+``motor_angles (m,)``, ``motor_speeds (m,)``
+    q (rad), q̇ (rad/s).
+
+The payloads attached at time t (mass, centre of mass, inertia) are part of the plant, not of the
+state vector; :class:`~cablerobot.parallel.simulation.result.SimulationResult` records the carried
+mass over time.
+
+Controller interface (called every ``control_period``, 10 ms by default, zero-order hold)
+-----------------------------------------------------------------------------------------
+``controller(t, measurements) -> torques``
+    ``t`` float (s), ``measurements`` a :class:`Measurements`; returns motor torques ``(m,)`` (N·m),
+    saturated by the drives at their peak torque. A controller reads nothing else from the plant;
+    it gets the robot model and the desired trajectory in its constructor.
+``controller.telemetry`` (optional)
+    a ``dict[str, float | ndarray]`` read after each call and recorded as time series (e.g.
+    ``mass_estimate``, ``tau_pd``, ``tau_ff``).
+``controller.reset(initial_motor_angles)`` (optional)
+    called once before the first step with the measured motor angles ``(m,)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from cablerobot.spatial import FloatArray
+
+if TYPE_CHECKING:
+    from cablerobot.parallel.robot import ParallelRobot
+
+__all__ = [
+    "Controller",
+    "ControllerFactory",
+    "ControllerSetup",
+    "Measurements",
+    "Trajectory",
+    "TrajectorySampleLike",
+]
+
+
+@dataclass(frozen=True)
+class Measurements:
+    """What a controller reads at one control instant, all shape ``(m,)``.
+
+    Attributes
+    ----------
+    motor_angles : ndarray, shape (m,)
+        Encoder angles q (rad, motor side, quantised to the encoder resolution; 0 at homing,
+        positive unwinding).
+    motor_speeds : ndarray, shape (m,)
+        q̇ (rad/s): the drive's speed estimate, the backward difference of the encoder angles over
+        the last control period.
+    tensions : ndarray, shape (m,)
+        Dynamometer readings (N): the tension at the platform anchor, through the 4–20 mA ↔
+        0–25 000 N scale with calibration error, noise and ADC quantisation.
+    """
+
+    motor_angles: FloatArray
+    motor_speeds: FloatArray
+    tensions: FloatArray
+
+
+class TrajectorySampleLike(Protocol):
+    """What the simulator and controllers read from ``Trajectory.sample(t)`` (shapes ``(..., 6)``)."""
+
+    @property
+    def pose(self) -> Any:
+        """Desired poses ``(..., 6)`` (m, rad)."""
+
+    @property
+    def twist(self) -> Any:
+        """Desired twists ``[ṗ ; ω]`` in Fb ``(..., 6)`` (m/s, rad/s)."""
+
+    @property
+    def twist_rate(self) -> Any:
+        """Desired ``[p̈ ; ω̇]`` in Fb ``(..., 6)`` (m/s², rad/s²)."""
+
+
+class Trajectory(Protocol):
+    """A desired trajectory: anything with ``duration`` (s) and a vectorised ``sample(t)``."""
+
+    @property
+    def duration(self) -> float:
+        """Length of the trajectory (s)."""
+
+    def sample(self, t: Any) -> Any:
+        """The desired motion at times ``t`` (s), shape ``(...)``; see :class:`TrajectorySampleLike`."""
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """The controller interface (see the module docstring): ``controller(t, measurements)``."""
+
+    def __call__(self, t: float, measurements: Measurements) -> Any:
+        """Motor torques ``(m,)`` (N·m) to hold until the next control instant."""
+
+
+@dataclass(frozen=True)
+class ControllerSetup:
+    """What a controller factory gets to build a controller for one simulation (CLI ``--controller``).
+
+    Attributes
+    ----------
+    robot : ParallelRobot
+        The controllers' model of the robot (fixed exit points).
+    trajectory : Trajectory
+        The desired trajectory.
+    control_period : float
+        The control period (s).
+    true_mass : float
+        The total mass the platform carries at t = 0 (kg) — only for ideal references that are
+        told the mass (the study's PDFF+); a real controller must not read it.
+    """
+
+    robot: ParallelRobot
+    trajectory: Trajectory
+    control_period: float
+    true_mass: float
+
+
+#: Builds a controller for one simulation.
+ControllerFactory = Callable[[ControllerSetup], Controller]
+
+
+def as_torques(value: Any, m: int) -> FloatArray:
+    """Check a controller's output: finite motor torques of shape ``(m,)``."""
+    from cablerobot.errors import ShapeError
+
+    tau = np.asarray(value, dtype=np.float64)
+    if tau.shape != (m,):
+        raise ShapeError(f"Expected the controller's torques to have shape ({m},), got {tau.shape}")
+    if not np.all(np.isfinite(tau)):
+        raise ShapeError(f"The controller returned non-finite torques {tau.tolist()}")
+    return tau

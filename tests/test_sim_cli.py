@@ -1,0 +1,46 @@
+"""``cablerobot simulate`` end to end."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from click.testing import CliRunner
+
+from cablerobot.cli import main
+from cablerobot.parallel.simulation import SimulationResult
+
+
+def test_simulate_writes_result_and_figures(tmp_path):
+    out = tmp_path / "run"
+    res = CliRunner().invoke(
+        main,
+        [
+            "simulate", "caroca", "--trajectory", "caroca-test", "--payload", "122",
+            "--seed", "2", "--duration", "1.0", "--out", str(out), "--json",
+        ],
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert set(doc["files"]) == {
+        "result.npz",
+        "metrics.json",
+        "overview.png",
+        "tensions.png",
+        "pose.png",
+    }
+    back = SimulationResult.load(out / "result.npz")
+    assert back.carried_mass[0] == 366.0 + 122.0
+    assert back.metadata["seed"] == 2 and back.metadata["trajectory"] == "caroca-test"
+    assert doc["metrics"]["z_rms_mm"] == back.metrics()["z_rms_mm"]
+
+
+def test_simulate_errors_are_one_line(tmp_path):
+    cmd = [sys.executable, "-m", "cablerobot", "simulate", "caroca", "--trajectory", "caroca-test"]
+    bad = subprocess.run(
+        [*cmd, "--controller", "nope", "--out", str(tmp_path / "x")], capture_output=True, text=True
+    )
+    assert bad.returncode == 2
+    assert bad.stderr.startswith("error: unknown controller 'nope'; available: motor-pd")
+    assert not (tmp_path / "x").exists()

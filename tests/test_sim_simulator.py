@@ -1,0 +1,109 @@
+"""Closed-loop simulator: determinism, invariants, payload events, save/load."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablerobot.errors import CableRobotError
+from cablerobot.parallel.simulation import (
+    Measurements,
+    SimulationResult,
+    SimulationSetupError,
+    Simulator,
+    simulate,
+    steel_plate,
+)
+from tests.sim_helpers import QuinticPath, caroca_stand_in
+
+HOLD = QuinticPath([[0.0, 0.0, 1.3, 0, 0, 0]] * 2, 2.0)
+
+
+class Recorder:
+    """Holds the homing torque and records what it was given."""
+
+    def __init__(self, robot):
+        self.calls: list[tuple[float, Measurements]] = []
+        self.rw = robot.drives.transmission
+        self.telemetry = {}
+
+    def __call__(self, t, measurements):
+        self.calls.append((t, measurements))
+        self.telemetry = {"sum_tension": float(measurements.tensions.sum())}
+        return -self.rw * measurements.tensions
+
+
+def test_deterministic_for_a_seed(caroca):
+    traj = caroca_stand_in(4.0)
+    a = simulate(caroca, traj, seed=7)
+    b = simulate(caroca, traj, seed=7)
+    c = simulate(caroca, traj, seed=8)
+    np.testing.assert_array_equal(a.pose, b.pose)
+    np.testing.assert_array_equal(a.measured_tensions, b.measured_tensions)
+    assert not np.array_equal(a.measured_tensions, c.measured_tensions)
+
+
+def test_starts_in_equilibrium_at_the_start_pose(caroca):
+    res = simulate(caroca, HOLD, Recorder(caroca), duration=0.5, pulleys=True)
+    # homing holds the platform at the start pose; holding the measured tensions keeps it there to
+    # within the sensor errors' effect
+    assert np.max(np.abs(res.pose[0] - HOLD.sample(0.0).pose)) < 1e-12
+    assert np.all(res.tensions[0] > 0.0)
+
+
+def test_controller_sees_only_measurements(caroca):
+    rec = Recorder(caroca)
+    res = simulate(caroca, HOLD, rec, duration=0.2)
+    assert len(rec.calls) == len(res.time) == 21
+    t, meas = rec.calls[3]
+    assert t == pytest.approx(0.03)
+    assert set(vars(meas)) == {"motor_angles", "motor_speeds", "tensions"}
+    assert meas.tensions.shape == (caroca.num_cables,)
+    # the dynamometers quantise on 16 bits over 0-20 mA
+    lsb = caroca.sensors.dynamometer.resolution
+    np.testing.assert_allclose(
+        (meas.tensions / lsb) - np.round(meas.tensions / lsb), 0.0, atol=1e-6
+    )
+    assert "sum_tension" in res.telemetry and res.telemetry["sum_tension"].shape == (21,)
+
+
+def test_slack_cables_never_push(caroca):
+    # unwind every motor fast: the cables go slack and the platform falls freely
+    class Unwind:
+        def __call__(self, t, measurements):
+            return np.full(8, 20.0)
+
+    res = simulate(caroca, HOLD, Unwind(), duration=0.6)
+    assert np.all(res.tensions >= 0.0)
+    assert np.any(res.tensions[-1] == 0.0)
+    assert res.pose[-1, 2] < res.pose[0, 2] - 0.05
+
+
+def test_payload_drop_and_pick(caroca):
+    drop = steel_plate("M2", mass=249.0, thickness=0.03, width=1.2, top=-0.5, release_time=0.3)
+    sim = Simulator(caroca, payloads=[drop])
+    res = sim.run(HOLD, duration=1.0)
+    assert res.carried_mass[0] == pytest.approx(366.0 + 249.0)
+    assert res.carried_mass[-1] == pytest.approx(366.0)
+    # the platform jumps up when the load is released
+    assert res.pose[-1, 2] > res.pose[0, 2] + 1e-4
+
+
+def test_save_load_round_trip(caroca, tmp_path):
+    res = simulate(caroca, HOLD, Recorder(caroca), duration=0.3, seed=3)
+    path = res.save(tmp_path / "run.npz")
+    back = SimulationResult.load(path)
+    for name in ("time", "pose", "tensions", "measured_tensions", "exit_points", "torques"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(res, name))
+    np.testing.assert_array_equal(back.telemetry["sum_tension"], res.telemetry["sum_tension"])
+    assert back.metadata == res.metadata
+    assert back.summary() == res.summary()
+    with pytest.raises(CableRobotError):
+        SimulationResult.load(tmp_path / "missing.npz")
+
+
+def test_invalid_setup(caroca):
+    with pytest.raises(SimulationSetupError, match="dt"):
+        Simulator(caroca, dt=2e-3)
+    with pytest.raises(SimulationSetupError, match="multiple"):
+        Simulator(caroca, dt=1e-3, control_period=0.0105)
