@@ -7,7 +7,9 @@ import importlib
 import click
 
 #: Modules defining one ``command`` each (a click command named after the study).
-REPRODUCE_MODULES: list[str] = []
+REPRODUCE_MODULES: list[str] = [
+    "cablerobot.cli.reproduce_caroca",
+]
 
 
 @click.group()

@@ -90,6 +90,8 @@ class ControlSpec(StrictModel):
     viscous_friction: NonNegativeFinite
     friction_speed_band: PositiveFinite
     estimator_time_constant: PositiveFinite
+
+
 #: One value for every cable, or a list of one value per cable.
 PerCablePositive = PositiveFinite | list[PositiveFinite]
 PerCableNonNegative = NonNegativeFinite | list[NonNegativeFinite]

@@ -1,0 +1,101 @@
+"""The CAROCA study reproduction (Picard 2018) on a shortened scenario, and its helpers."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cablerobot.parallel.study import (
+    CONTROLLER_NAMES,
+    MASSES,
+    _causal_low_pass,
+    reproduce,
+    settle_time,
+    study_runs,
+)
+
+SHORT = 4.0
+
+
+def test_settle_time_definition() -> None:
+    t = np.arange(0.0, 5.0, 0.01)
+    est = np.where(t < 2.0, 615.0, 366.0 + 249.0 * np.exp(-(t - 2.0) / 0.25))
+    expected = 0.25 * math.log(249.0 / (0.02 * 366.0))
+    assert settle_time(t, est, 2.0, 366.0) == pytest.approx(expected, abs=0.011)
+    assert settle_time(t, np.full_like(t, 366.0), 2.0, 366.0) == 0.0
+    assert settle_time(t, np.full_like(t, 400.0), 2.0, 366.0) is None
+
+
+def test_causal_low_pass_matches_the_recursion() -> None:
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=200)
+    alpha = 0.2
+    y = np.empty_like(x)
+    y[0] = x[0]
+    for k in range(1, x.size):
+        y[k] = y[k - 1] + alpha * (x[k] - y[k - 1])
+    np.testing.assert_allclose(_causal_low_pass(x, alpha), y, atol=1e-12)
+
+
+def test_study_runs_cover_the_paper() -> None:
+    runs = study_runs()
+    keys = {r.key for r in runs}
+    assert {f"{c}-{m:.0f}" for c in CONTROLLER_NAMES for m in MASSES} <= keys
+    assert {"rotation", "drop"} <= keys
+    assert len({r.seed for r in runs}) == len(runs)
+
+
+@pytest.fixture(scope="module")
+def short_study(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("caroca")
+    summary = reproduce(out, duration=SHORT, workers=1)
+    return out, summary
+
+
+def test_reproduction_writes_a_self_contained_report(short_study: tuple[Path, dict]) -> None:
+    out, summary = short_study
+    page = (out / "report.html").read_text(encoding="utf-8")
+    assert page.count("data:image/png;base64,") >= 9
+    assert not re.search(r"(src|href)=['\"]https?://", page)
+    assert "Table 1" in page and "587.0" in page  # the paper's number beside ours
+    data = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+    assert data == json.loads(json.dumps(summary))
+
+
+def test_metrics_have_the_issue_keys(short_study: tuple[Path, dict]) -> None:
+    _, m = short_study
+    runs = m["runs"]
+    assert {(r["controller"], r["total_mass_kg"]) for r in runs} == {
+        (c, w) for c in CONTROLLER_NAMES for w in MASSES
+    }
+    keys = {"z_rms_mm", "z_max_mm", "z_std_mm", "xy_max_mm"}
+    for r in runs:
+        assert all(math.isfinite(r[k]) and r[k] >= 0.0 for k in keys)
+        has_estimate = r["controller"] == "PDFFRT"
+        assert (r["mass_estimate_mean_kg"] is not None) == has_estimate
+        assert (r["mass_estimate_std_kg"] is not None) == has_estimate
+    assert set(m["drop"]) >= {"mass_before_kg", "mass_after_kg", "settle_time_s"}
+    assert "mass_estimate_std_kg" in m["rotation"]
+    assert all({"target", "value", "goal", "met", "paper"} <= set(t) for t in m["targets"])
+
+
+def test_short_study_physics(short_study: tuple[Path, dict]) -> None:
+    """Even on 4 s: PD sags under the heaviest load and PDFFRT does not (study Fig. 13); the
+    estimates are close to the true masses; M2's drop is seen within the record (Fig. 11)."""
+    _, m = short_study
+    by = {(r["controller"], r["total_mass_kg"]): r for r in m["runs"]}
+    assert by[("PD", 615.0)]["z_rms_mm"] > 5.0 * by[("PDFFRT", 615.0)]["z_rms_mm"]
+    assert by[("PD", 615.0)]["z_rms_mm"] > by[("PD", 366.0)]["z_rms_mm"]
+    for w in MASSES:
+        r = by[("PDFFRT", w)]
+        assert abs(r["mass_estimate_mean_kg"] / w - 1.0) < 0.03
+        assert abs(r["pulley_aware_mass_mean_kg"] / w - 1.0) < 0.03
+    drop = m["drop"]
+    assert drop["mass_before_kg"] == pytest.approx(615.0, rel=0.03)
+    assert drop["mass_after_kg"] == pytest.approx(366.0, rel=0.03)
+    assert drop["settle_time_s"] is not None and drop["settle_time_s"] < 2.0
