@@ -167,3 +167,16 @@ def test_controller_factory_errors(caroca: ParallelRobot) -> None:
     bare = replace(caroca, control=None)
     with pytest.raises(CableRobotError, match="no `control` section"):
         make_controller("PD", bare, hold(caroca))
+
+
+def test_study_controllers_are_available_to_simulate(caroca: ParallelRobot) -> None:
+    """``cablerobot simulate --controller PDFFRT`` finds the study's controllers by name."""
+    from cablerobot.parallel.simulation.controllers import available_controllers
+    from cablerobot.parallel.simulation.interface import ControllerSetup
+
+    factories = available_controllers()
+    assert {"PD", "PDFF", "PDFFRT", "PDFF+"} <= set(factories)
+    setup = ControllerSetup(caroca, hold(caroca), 0.01, 615.0)
+    plus = factories["PDFF+"](setup)
+    assert isinstance(plus, PDFFPlusController) and plus.mass == 615.0
+    assert isinstance(factories["PDFFRT"](setup), PDFFRTController)

@@ -42,5 +42,6 @@ def test_simulate_errors_are_one_line(tmp_path):
         [*cmd, "--controller", "nope", "--out", str(tmp_path / "x")], capture_output=True, text=True
     )
     assert bad.returncode == 2
-    assert bad.stderr.startswith("error: unknown controller 'nope'; available: motor-pd")
+    assert bad.stderr.startswith("error: unknown controller 'nope'; available: ")
+    assert "motor-pd" in bad.stderr
     assert not (tmp_path / "x").exists()

@@ -171,13 +171,12 @@ def _trajectory(kind: str) -> Any:
 
 def _causal_low_pass(x: FloatArray, alpha: float) -> FloatArray:
     """First-order low-pass ``y_k = y_{k−1} + α (x_k − y_{k−1})``, ``y_0 = x_0`` (NaN-free input)."""
-    from scipy.signal import lfilter
-
-    if x.size == 0:
-        return x.copy()
-    zi = np.array([(1.0 - alpha) * x[0]])
-    out, _ = lfilter([alpha], [1.0, -(1.0 - alpha)], x, zi=zi)
-    return np.asarray(out, dtype=float)
+    out = np.empty_like(x)
+    y = float(x[0]) if x.size else 0.0
+    for k, value in enumerate(x.tolist()):
+        y += alpha * (value - y)
+        out[k] = y
+    return out
 
 
 def settle_time(t: FloatArray, estimate: FloatArray, release: float, target: float) -> float | None:
@@ -685,7 +684,7 @@ def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
         )
         if plus:
             line += (
-                f"PDFF+, which knows the mass, shows the same {max(r['z_max_mm'] for r in plus):.1f} mm: "
+                f"PDFF+, which knows the mass, reaches {max(r['z_max_mm'] for r in plus):.1f} mm: "
                 "the excess is not the estimator's. "
             )
         line += (
@@ -713,9 +712,10 @@ def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
             f"{bias['swivel_axis'] * 100:+.2f} % if A_i were taken on the pulleys' swivel axes. The real "
             "cable leaves its pulley further in and higher than a swivel-axis exit point, so it is "
             "steeper than modelled and the model sees less vertical force: the sign of the study's "
-            "bias, whose size (−4 to −5 %) lies between the two placements. The residual ±0.3 % "
-            "comes from the dynamometers' calibration (gain error STD 0.5 %) and the path's "
-            "accelerations. We keep the simulator's plant as it is rather than move the exit points "
+            "bias, whose size (−4 to −5 %) lies between the two placements. What remains (a few "
+            "tenths of a percent either way) is the dynamometers' calibration error, drawn per run "
+            "(gain STD 0.5 %, offset STD 5 N per sensor): the pulley-aware estimator, free of the "
+            "geometric bias, errs by as much. We keep the simulator's plant as it is rather than move the exit points "
             "to match the paper."
         )
     pd = by.get(("PD", 615.0))

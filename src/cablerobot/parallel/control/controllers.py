@@ -95,15 +95,28 @@ def single_pose_geometry(
     """Lengths ``(m,)`` and wrench matrix ``(6, m)`` at one pose — the fast path of the control loop.
 
     Same model as :func:`cablerobot.parallel.geometry.inverse_geometry` (fixed exit points, eq. 1–4)
-    without its batch handling.
+    without its batch handling. ``exit_points`` and ``anchor_points`` are ``(m, 3)``.
     """
-    q = anchor_points @ _rotation(pose[3], pose[4], pose[5]).T
-    vec = exit_points - pose[:3] - q
-    lengths = np.sqrt(np.einsum("ij,ij->i", vec, vec))
-    u = vec / lengths[:, None]
-    w = np.empty((6, exit_points.shape[0]))
-    w[:3] = u.T
-    w[3:] = np.cross(q, u).T
+    return _geometry_t(
+        np.ascontiguousarray(exit_points.T), np.ascontiguousarray(anchor_points.T), pose
+    )
+
+
+def _geometry_t(
+    a_t: FloatArray, b_t: FloatArray, pose: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`single_pose_geometry` on points stored as ``(3, m)`` (component rows)."""
+    q = _rotation(pose[3], pose[4], pose[5]) @ b_t
+    v = a_t - q
+    v[0] -= pose[0]
+    v[1] -= pose[1]
+    v[2] -= pose[2]
+    lengths = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    w = np.empty((6, a_t.shape[1]))
+    u = np.divide(v, lengths, out=w[:3])
+    w[3] = q[1] * u[2] - q[2] * u[1]
+    w[4] = q[2] * u[0] - q[0] * u[2]
+    w[5] = q[0] * u[1] - q[1] * u[0]
     return lengths, w
 
 
@@ -154,8 +167,8 @@ class MotorSpaceController:
         self.robot = robot
         self.gains: ControlParameters = params
         self.trajectory = trajectory
-        self._a = np.ascontiguousarray(robot.exit_points)
-        self._b = np.ascontiguousarray(robot.anchor_points)
+        self._a_t = np.ascontiguousarray(robot.exit_points.T)
+        self._b_t = np.ascontiguousarray(robot.anchor_points.T)
         self._k = params.transmission
         period = params.period
         count = math.floor(trajectory.duration / period + 1e-9) + 1
@@ -195,7 +208,7 @@ class MotorSpaceController:
         """Motor torques ``(m,)`` (N·m, positive unwinding) for the measurements at time ``t`` (s)."""
         g = self.gains
         pose, twist, accel = self.desired(t)
-        lengths, w = single_pose_geometry(self._a, self._b, pose)
+        lengths, w = _geometry_t(self._a_t, self._b_t, pose)
         q = measurements.motor_angles
         qdot = measurements.motor_speeds
         q_d = (lengths - self.l_zero) / self._k

@@ -18,7 +18,7 @@ from cablerobot.parallel.simulation.pd import MotorPD
 __all__ = ["CONTROLLER_MODULES", "available_controllers", "make_controller"]
 
 #: Modules defining ``CONTROLLERS: Mapping[str, ControllerFactory]``.
-CONTROLLER_MODULES: list[str] = []
+CONTROLLER_MODULES: list[str] = ["cablerobot.parallel.control.registry"]
 
 
 def _motor_pd(setup: ControllerSetup) -> Controller:
