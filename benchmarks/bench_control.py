@@ -114,7 +114,7 @@ def run() -> list[Row]:
     if proc.returncode == 0:
         rows.append(
             Row(
-                "cablerobot reproduce caroca (16 simulated runs, 2 processes), wall time",
+                "cablerobot reproduce caroca (14 simulated runs, 2 processes), wall time",
                 wall,
                 "s",
                 target="≤ 60 s on 2 cores",
