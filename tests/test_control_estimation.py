@@ -218,3 +218,25 @@ def test_real_time_filter_is_a_first_order_low_pass() -> None:
     assert math.isnan(est.mass)
     with pytest.raises(ShapeError):
         RealTimePayloadEstimator(period=0.0, time_constant=0.25)
+
+
+def test_pulley_geometry_agrees_with_the_simulators(
+    caroca: ParallelRobot, rng: np.random.Generator
+) -> None:
+    """Two independent write-ups of the swivel pulley (this package's and the plant's) agree."""
+    from cablerobot.parallel.simulation import Plant
+
+    plant = Plant.from_robot(caroca, pulleys=True)
+    assert plant.pulleys is not None
+    mine = Pulleys(
+        swivel_points=plant.exit_points,
+        swivel_axes=-plant.pulleys.axes,
+        radii=plant.pulleys.radius,
+    )
+    poses = random_level_poses(rng, 25)
+    poses[:, 3:] = rng.uniform(-0.2, 0.2, size=(25, 3))
+    ours = mine.geometry(caroca.anchor_points, poses)
+    theirs = plant.cable_geometry(poses)
+    np.testing.assert_allclose(ours.lengths, theirs.lengths, atol=1e-12)
+    np.testing.assert_allclose(ours.exit_points, theirs.exit_points, atol=1e-12)
+    np.testing.assert_allclose(ours.wrench_matrix, theirs.wrench_matrix, atol=1e-12)

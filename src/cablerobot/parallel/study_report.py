@@ -10,7 +10,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 from typing import Any
 
 import numpy as np
@@ -284,8 +283,8 @@ def render(
         t1.append(
             "<tr>"
             f"<td>{r['total_mass_kg']:.0f} kg</td>"
-            f"<td>{r['paper_mean_kg']:.1f} kg</td><td>{r['paper_error_pct']:.0f} %</td><td>{r['paper_std_kg']:.1f} kg</td>"
-            f"<td>{r['mean_kg']:.1f} kg</td><td>{-r['error_pct']:.1f} %</td><td>{r['std_kg']:.1f} kg</td>"
+            f"<td>{r['paper_mean_kg']:.1f} kg</td><td>−{r['paper_error_pct']:.0f} %</td><td>{r['paper_std_kg']:.1f} kg</td>"
+            f"<td>{r['mean_kg']:.1f} kg</td><td>{r['error_pct']:+.2f} %</td><td>{r['std_kg']:.1f} kg</td>"
             f"<td>{r['pulley_aware_mean_kg']:.1f} kg</td><td>{r['pulley_aware_error_pct']:+.2f} %</td>"
             f"<td>{(r['geometric_ratio_mean'] - 1) * 100:+.1f} %</td>"
             "</tr>"
@@ -312,13 +311,17 @@ def render(
         for k, v in setup.items()
     )
     rot = summary.get("rotation", {})
+
+    def vec(v: Any) -> str:
+        return "—" if v is None else "(" + ", ".join(_fmt(x, 3) for x in v) + ")"
+
     drop = summary.get("drop", {})
     extra = (
         f"<p>Rotation test: mass estimate {_fmt(rot.get('mass_estimate_mean_kg'))} ± "
         f"{_fmt(rot.get('mass_estimate_std_kg'), 2)} kg (paper: STD 1.1 kg); pulley-aware "
         f"{_fmt(rot.get('pulley_aware_mass_mean_kg'))} ± {_fmt(rot.get('pulley_aware_mass_std_kg'), 2)} kg; "
-        f"3-D centre of mass from the tilted poses {html.escape(json.dumps(rot.get('com_estimate_m')))} m "
-        f"(true {html.escape(json.dumps(rot.get('com_true_m')))} m).</p>"
+        f"3-D centre of mass by the full least squares over the tilted poses (pulley-aware) "
+        f"{vec(rot.get('com_estimate_m'))} m, true {vec(rot.get('com_true_m'))} m (Fp).</p>"
         f"<p>M2 drop: estimate {_fmt(drop.get('mass_before_kg'))} kg before, "
         f"{_fmt(drop.get('mass_after_kg'))} kg after (true {_fmt(drop.get('true_mass_before_kg'))} → "
         f"{_fmt(drop.get('true_mass_after_kg'))} kg); settles within 2 % of its final value "
@@ -349,7 +352,7 @@ geometric model from the encoder lengths) is given beside them.</p>
 <h2>Notes on the numbers</h2><ul>{notes_html}</ul>
 <h2>Table 1 — mean estimated mass along the test trajectory</h2>
 <table><tr><th>payload</th><th>paper mean</th><th>paper error</th><th>paper STD</th>
-<th>ours (fixed exits)</th><th>under-estimate</th><th>STD</th><th>pulley-aware</th><th>error</th>
+<th>ours (fixed exits)</th><th>error</th><th>STD</th><th>pulley-aware</th><th>error</th>
 <th>geometry-only ratio − 1</th></tr>{"".join(t1)}</table>
 {extra}
 <h2>Runs</h2>
