@@ -293,6 +293,7 @@ def analyse_run(spec: RunSpec, result: Any, robot: Any) -> dict[str, Any]:
         "y_err_mm": true_err[:, 1] * 1e3,
         "t_fgm": t[idx],
         "z_err_study_mm": study_err[:, 2] * 1e3,
+        "z_kinematic_mm": (aware_pose[:, 2] - fgm[:, 2]) * 1e3,
         "aware_mass": aware_mass,
         "geometric_ratio": geometric_ratio,
         "carried_mass": carried,
@@ -688,11 +689,12 @@ def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
                 "the excess is not the estimator's. "
             )
         line += (
-            f"It is the pulleys' kinematic error, up to {kin:.1f} mm in z: the true pose given by the "
+            f"It is the pulleys' kinematic error, up to {kin:.1f} mm in z: the pose given by the "
             "pulley-aware forward model from the same encoder readings differs from the fixed-exit one "
-            "by that much. The fixed-exit model is exact at the pose where its exit points were "
-            "identified (the centre C) and off elsewhere; a controller fed by the encoders and that "
-            "model cannot see it, the study's error measure cannot either."
+            "by that much. The encoders are homed at the start pose A (q = 0), where model and plant "
+            "agree; away from A the real path length over the pulley changes differently from the "
+            "fixed-exit model's length, most at mid-path (C). A controller fed by the encoders and "
+            "the fixed-exit model cannot see this error, and the study's error measure cannot either."
         )
         if worst >= 5.0:
             line = "Not met against the true pose: " + line

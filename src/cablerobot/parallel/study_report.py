@@ -152,6 +152,37 @@ def figures(
             _png(fig),
         )
 
+    r = s.get("PDFFRT-615")
+    if r is not None:
+        fig, ax = _figure(figsize=(8, 3.6))
+        ax.plot(r["t"], r["z_err_mm"], lw=1.0, label="true pose − desired")
+        ax.plot(
+            r["t_fgm"],
+            r["z_err_study_mm"],
+            lw=1.0,
+            label="study's measure (fixed-exit FGM) − desired",
+        )
+        ax.plot(
+            r["t_fgm"],
+            r["z_kinematic_mm"],
+            "k--",
+            lw=1.0,
+            label="pulley-aware FGM − fixed-exit FGM (same encoders)",
+        )
+        ax.set(
+            xlabel="time (s)", ylabel="z (mm)", title="PDFFRT, 615 kg: what the encoders cannot see"
+        )
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        out["kinematic"] = (
+            "The z error of PDFFRT at 615 kg against the true pose and with the study's measure, and "
+            "the difference between the pulley-aware and the fixed-exit forward geometric models "
+            "solved from the same encoder readings: the true error is the study's measure plus the "
+            "pulleys' kinematic error, which the fixed-exit model (controller and measure alike) "
+            "does not see.",
+            _png(fig),
+        )
+
     def bars(controllers: tuple[str, ...], title: str) -> Any:
         fig, axes = _figure(1, 3, figsize=(12, 3.4), sharey=True)
         width = 0.8 / len(controllers)
