@@ -94,6 +94,7 @@ def figures(
             xlabel="time (s)",
             ylabel="mass (kg)",
             title="Mass estimate during the rotations (MP, PDFFRT)",
+            ylim=(300.0, 400.0),
         )
         ax2 = ax.twinx()
         for i, axis in enumerate("xyz"):
@@ -203,7 +204,7 @@ def figures(
             ax.set_title(f"{m:.0f} kg")
         axes[0].set_ylabel("z error (mm)")
         axes[0].legend(fontsize=7)
-        fig.suptitle(title)
+        fig.suptitle(title, y=1.04)
         return fig
 
     out["bars"] = (
