@@ -14,7 +14,8 @@ from cablerobot.parallel.simulation import (
     simulate,
     steel_plate,
 )
-from tests.sim_helpers import QuinticPath, caroca_stand_in
+from cablerobot.trajectory import load_trajectory
+from tests.sim_helpers import QuinticPath
 
 HOLD = QuinticPath([[0.0, 0.0, 1.3, 0, 0, 0]] * 2, 2.0)
 
@@ -34,10 +35,10 @@ class Recorder:
 
 
 def test_deterministic_for_a_seed(caroca):
-    traj = caroca_stand_in(4.0)
-    a = simulate(caroca, traj, seed=7)
-    b = simulate(caroca, traj, seed=7)
-    c = simulate(caroca, traj, seed=8)
+    traj = load_trajectory("caroca-test")
+    a = simulate(caroca, traj, seed=7, duration=4.0)
+    b = simulate(caroca, traj, seed=7, duration=4.0)
+    c = simulate(caroca, traj, seed=8, duration=4.0)
     np.testing.assert_array_equal(a.pose, b.pose)
     np.testing.assert_array_equal(a.measured_tensions, b.measured_tensions)
     assert not np.array_equal(a.measured_tensions, c.measured_tensions)
@@ -107,3 +108,15 @@ def test_invalid_setup(caroca):
         Simulator(caroca, dt=2e-3)
     with pytest.raises(SimulationSetupError, match="multiple"):
         Simulator(caroca, dt=1e-3, control_period=0.0105)
+
+
+def test_holding_the_exit_point_between_pulley_updates_is_second_order(caroca):
+    """The default pulley update (every control period) against an update at every step."""
+    traj = load_trajectory("caroca-test")
+    every = Simulator(caroca, pulley_update_period=1e-3).run(traj, duration=3.0)
+    held = Simulator(caroca).run(traj, duration=3.0)
+    assert np.max(np.abs(every.pose - held.pose)) < 1e-6
+    assert np.max(np.abs(every.tensions - held.tensions)) < 0.5
+    # and the pulleys do matter: with fixed exit points the platform is elsewhere
+    fixed = Simulator(caroca, pulleys=False).run(traj, duration=3.0)
+    assert np.max(np.abs(fixed.pose[:, :3] - held.pose[:, :3])) > 2e-4

@@ -128,6 +128,13 @@ class Simulator:
         Seed of every random draw (sensor calibration errors and noise).
     plant : Plant, optional
         Replace the plant built from ``robot`` (then ``pulleys`` is ignored).
+    pulley_update_period : float, optional
+        How often the pulleys' geometry (swivel angle, wrap, real exit point) is recomputed (s),
+        a whole multiple of ``dt``; default the control period. In between, the straight span
+        starts from the held exit point. Because the cable leaves the pulley tangentially, holding
+        the exit point changes the path length only to second order in the exit point's motion
+        (below 10⁻⁸ m over 10 ms on the CAROCA test path; the tests compare with an update at every
+        step).
     """
 
     def __init__(
@@ -140,6 +147,7 @@ class Simulator:
         control_period: float = 1e-2,
         seed: int = 0,
         plant: Plant | None = None,
+        pulley_update_period: float | None = None,
     ) -> None:
         if not (0.0 < dt <= MAX_DT):
             raise SimulationSetupError(f"dt = {dt} s; expected 0 < dt <= {MAX_DT} s")
@@ -158,6 +166,13 @@ class Simulator:
         self.dt = float(dt)
         self.control_period = float(control_period)
         self.steps_per_control = round(ratio)
+        pul = control_period if pulley_update_period is None else pulley_update_period
+        pul_ratio = pul / dt
+        if pul <= 0.0 or abs(pul_ratio - round(pul_ratio)) > 1e-9 * pul_ratio:
+            raise SimulationSetupError(
+                f"pulley_update_period = {pul} s must be a whole multiple of dt = {dt} s"
+            )
+        self.pulley_update_steps = round(pul_ratio)
         self.seed = int(seed)
 
     # ------------------------------------------------------------------ helpers
@@ -279,10 +294,13 @@ class Simulator:
             rho = np.asarray(pul.radius, dtype=np.float64)
             k_t = np.ascontiguousarray(pul.axes.T)
             vertical = bool(np.allclose(pul.axes, [0.0, 0.0, 1.0]))
-        rho2 = rho * rho
-        # lens[0] = L0 − ρπ (rest length, less the constant part of the wrap), lens[1] = L0 + routing
-        lens = np.vstack([rest0 - rho * np.pi, rest0 + routing])
-        offset0 = lens[0].copy()
+        # lens[0] = L0 − ρβ (rest length less the wrapped arc), lens[1] = L0 + routing
+        lens = np.vstack([rest0, rest0 + routing])
+        offset0 = rest0.copy()
+        arc = np.zeros(m)  # ρβ, updated with the pulleys
+        a_eff = a_t.copy()  # exit points the straight spans start from
+        a_eff_xy, a_eff_z, a_t_xy, a_t_z = a_eff[:2], a_eff[2], a_t[:2], a_t[2]
+        n_pul = self.pulley_update_steps
 
         # ---------------- state
         px, py, pz = (float(v) for v in x0[:3])
@@ -300,7 +318,6 @@ class Simulator:
                     f"motor_angles(t) returned shape {q_presc.shape}; expected {(n_steps + 1, m)}"
                 )
             lens += q_presc[0]
-            offset0 += 0.0
             ds_presc = np.zeros_like(q_presc)
             ds_presc[1:] = np.diff(q_presc, axis=0)
             ds[:] = ds_presc[1] if n_steps > 0 else 0.0
@@ -370,7 +387,7 @@ class Simulator:
         rec_com = np.empty((n_samples, 3))
         telemetry: dict[str, list[Any]] = {}
 
-        q_start = (lens[0] - offset0) / rw
+        q_start = (lens[0] - offset0) / rw  # arc = 0 before the first pulley update
         reset = getattr(controller, "reset", None)
         enc.reset(q_start)
         if callable(reset):
@@ -382,6 +399,23 @@ class Simulator:
         report_every = max(1, n_samples // 100)
         inv_rw = 1.0 / rw
         inv_rw_dt = 1.0 / (rw * dt)
+
+        rp_flat = rp.reshape(-1)
+        om_flat = om.reshape(-1)
+        wn3_x, wn3_y, wn3_z, wn3_xy = wn3[0], wn3[1], wn3[2], wn3[:2]
+        er_xy = er[:2]
+        lens0, lens1 = lens[0], lens[1]
+        mul, sub, add, div = np.multiply, np.subtract, np.add, np.divide
+        add_reduce, matmul = np.add.reduce, np.matmul
+        hypot, arctan2, arccos, sqrt, sin, cos = (
+            np.hypot,
+            np.arctan2,
+            np.arccos,
+            np.sqrt,
+            np.sin,
+            np.cos,
+        )
+        maximum, minimum, greater = np.maximum, np.minimum, np.greater
 
         for n in range(n_steps + 1):
             if n * dt >= next_event - 1e-12:
@@ -407,72 +441,80 @@ class Simulator:
             r20 = 2.0 * (qx * qz - qw * qy)
             r21 = 2.0 * (qy * qz + qw * qx)
             r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-            rp[0, 0], rp[0, 1], rp[0, 2], rp[0, 3] = r00, r01, r02, px
-            rp[1, 0], rp[1, 1], rp[1, 2], rp[1, 3] = r10, r11, r12, py
-            rp[2, 0], rp[2, 1], rp[2, 2], rp[2, 3] = r20, r21, r22, pz
-            np.matmul(rp, b1, out=bw)
-            np.subtract(a_t, bw, out=wn3)
+            rp_flat[:] = (r00, r01, r02, px, r10, r11, r12, py, r20, r21, r22, pz)
+            matmul(rp, b1, out=bw)
 
-            # ---- cable paths: length (less ρπ) and unit vectors u (anchor -> exit)
-            if not use_pulleys:
-                np.multiply(wn3, wn3, out=f3)
-                np.add.reduce(f3, axis=0, out=length)
-                np.sqrt(length, out=length)
-                np.divide(wn3, length, out=u)
-            else:
+            # ---- swivel pulleys: real exit points T and wrapped arcs, every pulley update
+            if use_pulleys and n % n_pul == 0:
+                sub(a_t, bw, out=wn3)
                 if vertical:
-                    np.hypot(wn3[0], wn3[1], out=hh)
-                    np.divide(wn3[:2], hh, out=er[:2])  # −e_r
-                    vz_ = wn3[2]  # −(B − A)·k
+                    hypot(wn3_x, wn3_y, out=hh)
+                    div(wn3_xy, hh, out=er_xy)  # −e_r
+                    vz_ = wn3_z  # −(B − A)·k
                 else:
-                    np.multiply(k_t, wn3, out=f3)
-                    np.add.reduce(f3, axis=0, out=tmp2)  # −(B − A)·k
-                    np.multiply(k_t, tmp2, out=f3)
-                    np.subtract(wn3, f3, out=er)
-                    np.multiply(er, er, out=f3)
-                    np.add.reduce(f3, axis=0, out=hh)
-                    np.sqrt(hh, out=hh)
-                    np.divide(er, hh, out=er)  # −e_r
+                    mul(k_t, wn3, out=f3)
+                    add_reduce(f3, axis=0, out=tmp2)  # −(B − A)·k
+                    mul(k_t, tmp2, out=f3)
+                    sub(wn3, f3, out=er)
+                    mul(er, er, out=f3)
+                    add_reduce(f3, axis=0, out=hh)
+                    sqrt(hh, out=hh)
+                    div(er, hh, out=er)  # −e_r
                     vz_ = tmp2
-                np.subtract(hh, rho, out=bh)
-                np.hypot(bh, vz_, out=dd)
-                np.arctan2(vz_, bh, out=th)
-                np.divide(rho, dd, out=tmp)
-                np.arccos(tmp, out=tmp)
-                np.subtract(tmp, th, out=th)  # θ_T
-                np.multiply(dd, dd, out=tmp)
-                np.subtract(tmp, rho2, out=tmp)
-                np.sqrt(tmp, out=length)  # free length
-                np.multiply(rho, th, out=tmp)
-                np.subtract(length, tmp, out=length)  # L − ρπ
-                np.sin(th, out=tmp)
+                sub(hh, rho, out=bh)
+                hypot(bh, vz_, out=dd)
+                arctan2(vz_, bh, out=th)
+                div(rho, dd, out=tmp)
+                arccos(tmp, out=tmp)
+                sub(tmp, th, out=th)  # θ_T
+                # T = A + ρ (1 + cos θ) e_r + ρ sin θ k
+                cos(th, out=tmp)
+                add(tmp, 1.0, out=tmp)
+                mul(tmp, rho, out=tmp)
+                sin(th, out=tmp2)
+                mul(tmp2, rho, out=tmp2)
                 if vertical:
-                    np.multiply(er[:2], tmp, out=u[:2])
-                    np.cos(th, out=u[2])
+                    mul(er_xy, tmp, out=a_eff_xy)
+                    sub(a_t_xy, a_eff_xy, out=a_eff_xy)
+                    add(a_t_z, tmp2, out=a_eff_z)
                 else:
-                    np.multiply(er, tmp, out=u)
-                    np.cos(th, out=tmp)
-                    np.multiply(k_t, tmp, out=f3)
-                    np.add(u, f3, out=u)
+                    mul(er, tmp, out=f3)
+                    sub(a_t, f3, out=a_eff)
+                    mul(k_t, tmp2, out=f3)
+                    add(a_eff, f3, out=a_eff)
+                # wrapped arc ρ β = ρ (π − θ); lens0 holds L0 − arc
+                sub(np.pi, th, out=tmp)
+                mul(tmp, rho, out=tmp)
+                sub(arc, tmp, out=tmp2)
+                add(lens0, tmp2, out=lens0)
+                arc[:] = tmp
+
+            # ---- straight span from the (real) exit point: length and unit vector u
+            sub(a_eff, bw, out=wn3)
+            mul(wn3, wn3, out=f3)
+            add_reduce(f3, axis=0, out=length)
+            sqrt(length, out=length)
+            div(wn3, length, out=u)
 
             # ---- elongation and its change over a step: dt ė = −dt u · v_B − ds
-            om[0, 1], om[0, 2], om[1, 2] = dt * wz, -dt * wy, dt * wx
-            om[1, 0], om[2, 0], om[2, 1] = -dt * wz, dt * wy, -dt * wx
-            om[0, 3] = -dt * (vx - (wy * pz - wz * py))
-            om[1, 3] = -dt * (vy - (wz * px - wx * pz))
-            om[2, 3] = -dt * (vz - (wx * py - wy * px))
-            np.matmul(om, bw1, out=vb)
-            np.multiply(vb, u, out=f3)
-            np.add.reduce(f3, axis=0, out=e_dot)
-            np.subtract(e_dot, ds, out=e_dot)
-            np.subtract(length, lens[0], out=e)
+            dwx, dwy, dwz = dt * wx, dt * wy, dt * wz
+            om_flat[:] = (
+                0.0, dwz, -dwy, dt * (wy * pz - wz * py) - dt * vx,
+                -dwz, 0.0, dwx, dt * (wz * px - wx * pz) - dt * vy,
+                dwy, -dwx, 0.0, dt * (wx * py - wy * px) - dt * vz,
+            )  # fmt: skip
+            matmul(om, bw1, out=vb)
+            mul(vb, u, out=f3)
+            add_reduce(f3, axis=0, out=e_dot)
+            sub(e_dot, ds, out=e_dot)
+            sub(length, lens0, out=e)
             # ---- unilateral Kelvin–Voigt tension
-            np.multiply(coef, xe, out=ye)
-            np.add.reduce(ye, axis=0, out=tens)
-            np.divide(tens, lens[1], out=tens)
-            np.maximum(tens, 0.0, out=tens)
-            np.greater(e, 0.0, out=slack)
-            np.multiply(tens, slack, out=tens)
+            mul(coef, xe, out=ye)
+            add_reduce(ye, axis=0, out=tens)
+            div(tens, lens1, out=tens)
+            maximum(tens, 0.0, out=tens)
+            greater(e, 0.0, out=slack)
+            mul(tens, slack, out=tens)
 
             # ---- control instant: record, read the sensors, call the controller
             if n % n_ctrl == 0:
@@ -482,9 +524,10 @@ class Simulator:
                 rec_quat[k] = qw, qx, qy, qz
                 rec_twist[k] = vx, vy, vz, wx, wy, wz
                 q_true = rec_q[k]
-                np.subtract(lens[0], offset0, out=q_true)
+                sub(lens0, offset0, out=q_true)
+                q_true += arc
                 q_true *= inv_rw
-                np.multiply(ds, inv_rw_dt, out=rec_qd[k])
+                mul(ds, inv_rw_dt, out=rec_qd[k])
                 rec_t_true[k] = tens
                 rec_mass[k] = mass
                 rec_com[k] = cxp, cyp, czp
@@ -497,13 +540,13 @@ class Simulator:
                         controller(float(t_now), Measurements(q_meas, qd_meas, t_meas)), m
                     )
                     rec_cmd[k] = cmd
-                    np.minimum(np.maximum(cmd, -peak), peak, out=tau_hold)
+                    minimum(maximum(cmd, -peak), peak, out=tau_hold)
                     qd_true = rec_qd[k]
                     over = (np.abs(qd_true) >= speed_limit) & (tau_hold * qd_true > 0.0)
                     if over.any():
                         tau_hold[over] = 0.0
                     rec_tau[k] = tau_hold
-                    np.multiply(dtau, tau_hold, out=drive_acc)
+                    mul(dtau, tau_hold, out=drive_acc)
                     tel = getattr(controller, "telemetry", None)
                     if tel:
                         for key, value in tel.items():
@@ -514,7 +557,7 @@ class Simulator:
                 break
 
             # ---- cable wrench: [Σ bw_i F_iᵀ ; Σ F_iᵀ] in one product
-            np.multiply(u, tens, out=f3)
+            mul(u, tens, out=f3)
             g = (bw1 @ f3.T).tolist()
             fx, fy, fz = g[3]
             # moment about P = moment about O − p × F
@@ -527,13 +570,13 @@ class Simulator:
                 lens += ds
                 ds[:] = ds_presc[n + 2] if n + 2 <= n_steps else 0.0
             else:
-                np.multiply(dten, tens, out=tmp)
-                np.add(tmp, drive_acc, out=tmp)
-                np.add(tmp, ds, out=tmp)  # step without friction
-                np.maximum(tmp, -stick, out=tmp2)
-                np.minimum(tmp2, stick, out=tmp2)
-                np.subtract(tmp, tmp2, out=tmp)
-                np.multiply(tmp, visc, out=ds)
+                mul(dten, tens, out=tmp)
+                add(tmp, drive_acc, out=tmp)
+                add(tmp, ds, out=tmp)  # step without friction
+                maximum(tmp, -stick, out=tmp2)
+                minimum(tmp2, stick, out=tmp2)
+                sub(tmp, tmp2, out=tmp)
+                mul(tmp, visc, out=ds)
                 lens += ds
 
             # ---- platform: Newton–Euler about the composite centre of mass

@@ -1,0 +1,250 @@
+"""Export a parallel robot as a MuJoCo model (MJCF), and drive it from Python.
+
+The model (:func:`robot_to_mjcf`):
+
+* the platform is a free body (``<freejoint>``) whose frame is Fp, placed at the given pose, with the
+  platform's mass, centre of mass and inertia (``<inertial fullinertia=…>`` about the centre of
+  mass, in Fp); a box of the anchors' extent is drawn for it (no contacts: contacts are disabled);
+* each cable is a spatial tendon from a world site at its exit point ``A_i`` to a platform site at
+  its anchor ``B_i``, with stiffness ``EA / (L0 + routing_length)`` and damping
+  ``c_A / (L0 + routing_length)`` of the robot's ``cable_model``;
+* unilateral elasticity through MuJoCo's spring-length dead band: ``springlength="0 L0"`` makes the
+  tendon spring pull back only when the tendon is longer than ``L0`` and exert nothing when it is
+  shorter (slack). MuJoCo applies tendon damping in both states, so a slack cable still damps — the
+  one difference with :mod:`cablerobot.parallel.simulation.cables`, where a slack cable exerts
+  nothing at all.
+
+Not exported: the swivel pulleys (the exit points are fixed), the drives and the sensors. The rest
+lengths are those the simulator's homing gives at the pose: the platform hangs still there.
+
+:class:`MujocoCables` loads such a model and lets a Python loop change the cables' rest lengths at
+every step (the open-loop comparison with the cablerobot simulator, and the benchmark).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobot.errors import CableRobotError
+from cablerobot.spatial import FloatArray, matrix_to_rpy
+
+if TYPE_CHECKING:
+    from cablerobot.parallel.robot import ParallelRobot
+
+__all__ = ["MujocoCables", "robot_to_mjcf"]
+
+
+def _fmt(values: ArrayLike) -> str:
+    return " ".join(f"{float(v):.12g}" for v in np.ravel(values))
+
+
+def _quat(rpy: FloatArray) -> FloatArray:
+    """``[w, x, y, z]`` of ``Rz(yaw) Ry(pitch) Rx(roll)``."""
+    r, p, y = 0.5 * np.asarray(rpy, dtype=float)
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ]
+    )
+
+
+def homing_rest_lengths(robot: ParallelRobot, pose: ArrayLike) -> FloatArray:
+    """Rest lengths ``(m,)`` (m) of the fixed-exit cables that hold the platform still at ``pose``
+    (the simulator's homing: minimum-norm non-negative tensions, then the elastic stretch)."""
+    from cablerobot.parallel.simulation import Plant, Simulator
+
+    if robot.cable_model is None:
+        raise CableRobotError(f"robot {robot.name!r} has no cable_model section (cable stiffness)")
+    plant = Plant.from_robot(robot, pulleys=False)
+    _, rest, _ = Simulator(robot, plant=plant).homing(np.asarray(pose, dtype=float))
+    return rest
+
+
+def robot_to_mjcf(
+    robot: ParallelRobot,
+    *,
+    pose: ArrayLike | None = None,
+    rest_lengths: ArrayLike | None = None,
+    timestep: float = 1e-3,
+    integrator: str = "RK4",
+) -> str:
+    """The robot as an MJCF document (module docstring).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+        Needs a ``cable_model`` section.
+    pose : array_like, shape (6,), optional
+        Initial platform pose (m, rad); default the robot's home pose.
+    rest_lengths : array_like, shape (m,), optional
+        Cable rest lengths L0 between exit point and anchor (m); default the homing lengths that
+        hold the platform still at ``pose``.
+    timestep : float
+        MuJoCo time step (s).
+    integrator : str
+        MuJoCo integrator (``Euler``, ``RK4``, ``implicit``, ``implicitfast``).
+
+    Returns
+    -------
+    str
+        The XML text.
+    """
+    if robot.cable_model is None:
+        raise CableRobotError(f"robot {robot.name!r} has no cable_model section (cable stiffness)")
+    x0 = robot.home_pose if pose is None else np.asarray(pose, dtype=float)
+    rest = (
+        homing_rest_lengths(robot, x0)
+        if rest_lengths is None
+        else np.asarray(rest_lengths, dtype=float)
+    )
+    if rest.shape != (robot.num_cables,) or not np.all(rest > 0.0):
+        raise CableRobotError(
+            f"rest_lengths: expected {robot.num_cables} positive lengths, got {rest.tolist()}"
+        )
+    cab = robot.cable_model
+    total = rest + cab.routing_length
+    stiffness = cab.axial_stiffness / total
+    damping = cab.axial_damping / total
+    p = robot.platform
+    ig = p.inertia
+    half = np.maximum(np.abs(robot.anchor_points).max(axis=0), 0.05)
+    lines = [
+        f"<mujoco model={quoteattr(robot.name)}>",
+        f"  <!-- exported by cablerobot from {robot.source or 'a robot built in code'}; SI units -->",
+        '  <compiler angle="radian" autolimits="true"/>',
+        f'  <option timestep="{timestep:.12g}" gravity="0 0 -9.81" integrator="{integrator}">',
+        '    <flag contact="disable"/>',
+        "  </option>",
+        '  <visual><global offwidth="1280" offheight="960"/></visual>',
+        "  <worldbody>",
+        '    <light pos="0 0 8" dir="0 0 -1" directional="true"/>',
+        '    <geom name="floor" type="plane" size="5 5 0.01" rgba="0.85 0.85 0.85 1" '
+        'contype="0" conaffinity="0"/>',
+    ]
+    for c in robot.cables:
+        lines.append(
+            f'    <site name="A{c.name}" pos="{_fmt(c.exit_point)}" size="0.04" rgba="0.8 0.2 0.2 1"/>'
+        )
+    lines += [
+        f'    <body name="platform" pos="{_fmt(x0[:3])}" quat="{_fmt(_quat(x0[3:]))}">',
+        '      <freejoint name="platform"/>',
+        f'      <inertial pos="{_fmt(p.center_of_mass)}" mass="{p.mass:.12g}" '
+        f'fullinertia="{_fmt([ig[0, 0], ig[1, 1], ig[2, 2], ig[0, 1], ig[0, 2], ig[1, 2]])}"/>',
+        f'      <geom name="platform" type="box" size="{_fmt(half)}" rgba="0.3 0.45 0.7 0.6" '
+        'contype="0" conaffinity="0" mass="0"/>',
+    ]
+    for c in robot.cables:
+        lines.append(
+            f'      <site name="B{c.name}" pos="{_fmt(c.anchor_point)}" size="0.03" '
+            'rgba="0.2 0.7 0.2 1"/>'
+        )
+    lines += ["    </body>", "  </worldbody>", "  <tendon>"]
+    for i, c in enumerate(robot.cables):
+        lines += [
+            f'    <spatial name="cable{c.name}" stiffness="{stiffness[i]:.12g}" '
+            f'damping="{damping[i]:.12g}" springlength="0 {rest[i]:.12g}" width="0.008" '
+            'rgba="0.1 0.1 0.1 1">',
+            f'      <site site="A{c.name}"/>',
+            f'      <site site="B{c.name}"/>',
+            "    </spatial>",
+        ]
+    lines += [
+        "  </tendon>",
+        "  <keyframe>",
+        f'    <key name="start" qpos="{_fmt(np.concatenate([x0[:3], _quat(x0[3:])]))}"/>',
+        "  </keyframe>",
+        "</mujoco>",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+class MujocoCables:
+    """A MuJoCo model of the robot (:func:`robot_to_mjcf`) stepped from Python.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    pose : array_like, shape (6,), optional
+        Initial pose (default the home pose); the platform starts there at rest.
+    timestep : float
+        s.
+    integrator : str
+        MuJoCo integrator.
+    """
+
+    def __init__(
+        self,
+        robot: ParallelRobot,
+        *,
+        pose: ArrayLike | None = None,
+        timestep: float = 1e-3,
+        integrator: str = "RK4",
+    ) -> None:
+        import mujoco
+
+        if robot.cable_model is None:
+            raise CableRobotError(f"robot {robot.name!r} has no cable_model section")
+        self.robot = robot
+        self._mujoco: Any = mujoco
+        self.model: Any = mujoco.MjModel.from_xml_string(
+            robot_to_mjcf(robot, pose=pose, timestep=timestep, integrator=integrator)
+        )
+        self.data: Any = mujoco.MjData(self.model)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
+        mujoco.mj_forward(self.model, self.data)
+        cab = robot.cable_model
+        self._ea = np.asarray(cab.axial_stiffness, dtype=float)
+        self._ca = np.asarray(cab.axial_damping, dtype=float)
+        self._routing = np.asarray(cab.routing_length, dtype=float)
+        self._springs = self.model.tendon_lengthspring
+        self._stiff = self.model.tendon_stiffness
+        self._damp = self.model.tendon_damping
+
+    def set_rest_lengths(self, rest_lengths: FloatArray, rest_rates: FloatArray) -> None:
+        """Set the cables' rest lengths L0 ``(m,)`` (m) and their rates ``(m,)`` (m/s).
+
+        The stiffness and damping follow ``EA / (L0 + routing)`` and ``c_A / (L0 + routing)``; the
+        upper spring length is shifted by ``(c / k) L̇0`` so that MuJoCo's damping ``−c l̇`` acts on
+        ``l̇ − L̇0`` as in the cablerobot cable model while the cable is taut.
+        """
+        total = rest_lengths + self._routing
+        k = self._ea / total
+        c = self._ca / total
+        self._stiff[:] = k
+        self._damp[:] = c
+        self._springs[:, 1] = rest_lengths + (c / k) * rest_rates
+
+    def step(self) -> None:
+        """Advance one time step."""
+        self._mujoco.mj_step(self.model, self.data)
+
+    @property
+    def pose(self) -> FloatArray:
+        """Platform pose ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
+        q = self.data.qpos
+        w, x, y, z = q[3], q[4], q[5], q[6]
+        rot = np.array(
+            [
+                [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+            ]
+        )
+        return np.concatenate([q[:3], matrix_to_rpy(rot)])
+
+    @property
+    def tensions(self) -> FloatArray:
+        """Cable tensions ``(m,)`` (N) from the tendon springs and dampers (≥ 0 when taut)."""
+        length = self.data.ten_length
+        rate = self.data.ten_velocity
+        stretch = np.maximum(length - self._springs[:, 1], 0.0)
+        out: FloatArray = self._stiff * stretch + self._damp * rate
+        return out

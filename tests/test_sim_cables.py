@@ -1,0 +1,142 @@
+"""Cables and swivel pulleys: geometry by finite differences, limits, unilateral tension, and
+energy conservation of the platform on undamped elastic cables."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from cablerobot.parallel.dynamics import kinetic_energy, potential_energy
+from cablerobot.parallel.simulation import (
+    CableParameters,
+    Plant,
+    Simulator,
+    cable_tensions,
+    pulley_geometry,
+)
+from cablerobot.parallel.simulation.cables import swivel_points_for_exit
+from tests.sim_helpers import QuinticPath
+
+N_CASES = 200
+
+
+def random_pulleys(rng, m=8):
+    a = rng.uniform(-2.0, 2.0, (m, 3)) + np.array([0.0, 0.0, 3.0])
+    k = rng.normal(size=(m, 3)) * 0.3 + np.array([0.0, 0.0, 1.0])
+    k /= np.linalg.norm(k, axis=1, keepdims=True)
+    rho = rng.uniform(0.02, 0.3, m)
+    b = a + rng.uniform(-2.0, 2.0, (m, 3)) - np.array([0.0, 0.0, 2.5])
+    return a, k, rho, b
+
+
+def test_path_length_gradient_is_minus_u(rng):
+    a, k, rho, b = random_pulleys(rng, N_CASES)
+    geo = pulley_geometry(a, k, rho, b)
+    h = 1e-6
+    for j in range(3):
+        db = np.zeros(3)
+        db[j] = h
+        up = pulley_geometry(a, k, rho, b + db).path_lengths
+        dn = pulley_geometry(a, k, rho, b - db).path_lengths
+        np.testing.assert_allclose((up - dn) / (2 * h), -geo.unit_vectors[:, j], atol=1e-7)
+
+
+def test_cable_leaves_the_pulley_tangentially(rng):
+    a, k, rho, b = random_pulleys(rng, N_CASES)
+    geo = pulley_geometry(a, k, rho, b)
+    t = geo.exit_points
+    # the pulley centre lies ρ from A, perpendicular to k, in the plane of k and B
+    w = b - a
+    e_r = w - np.sum(w * k, axis=1, keepdims=True) * k
+    e_r /= np.linalg.norm(e_r, axis=1, keepdims=True)
+    centre = a + rho[:, None] * e_r
+    np.testing.assert_allclose(np.linalg.norm(t - centre, axis=1), rho, atol=1e-12)
+    np.testing.assert_allclose(np.sum((t - centre) * geo.unit_vectors, axis=1), 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(geo.unit_vectors, axis=1), 1.0, atol=1e-12)
+    # path = wrapped arc + straight span
+    span = np.linalg.norm(t - b, axis=1)
+    np.testing.assert_allclose(geo.path_lengths, rho * geo.wrap_angles + span, atol=1e-12)
+    assert np.all(geo.wrap_angles > 0.0)
+
+
+def test_zero_radius_is_the_fixed_exit_point(rng):
+    a, k, _, b = random_pulleys(rng, N_CASES)
+    geo = pulley_geometry(a, k, np.zeros(N_CASES), b)
+    np.testing.assert_allclose(geo.path_lengths, np.linalg.norm(a - b, axis=1), atol=1e-12)
+    np.testing.assert_allclose(geo.exit_points, a, atol=1e-12)
+    np.testing.assert_allclose(
+        geo.unit_vectors, (a - b) / np.linalg.norm(a - b, axis=1, keepdims=True), atol=1e-12
+    )
+
+
+def test_home_pose_reference_puts_the_exit_point_on_the_file(caroca):
+    plant = Plant.from_robot(caroca)
+    geo = plant.cable_geometry(caroca.home_pose)
+    np.testing.assert_allclose(geo.exit_points, caroca.exit_points, atol=1e-10)
+    np.testing.assert_allclose(
+        geo.unit_vectors, caroca.inverse_geometry(caroca.home_pose).unit_vectors, atol=1e-10
+    )
+    # elsewhere the real exit points move by up to a few centimetres
+    other = plant.cable_geometry(np.array([-0.3, -1.4, 0.8, 0.0, 0.0, 0.0]))
+    moved = np.linalg.norm(other.exit_points - caroca.exit_points, axis=1)
+    assert 0.005 < moved.max() < 0.3
+    d = swivel_points_for_exit(
+        caroca.exit_points,
+        plant.pulleys.axes,
+        plant.pulleys.radius,
+        0 * geo.anchors + caroca.home_pose[:3] + geo.anchors,
+    )
+    np.testing.assert_allclose(d, plant.exit_points, atol=1e-10)
+
+
+def test_tension_is_unilateral(rng):
+    e = rng.normal(size=N_CASES) * 1e-3
+    e_dot = rng.normal(size=N_CASES) * 0.5
+    t = cable_tensions(e, e_dot, 5.0, axial_stiffness=2.5e6, axial_damping=5e3)
+    assert np.all(t >= 0.0)
+    assert np.all(t[e <= 0.0] == 0.0)
+    taut = (e > 0) & (2.5e6 * e + 5e3 * e_dot > 0)
+    np.testing.assert_allclose(t[taut], (2.5e6 * e[taut] + 5e3 * e_dot[taut]) / 5.0)
+
+
+def _undamped_energy_drift(robot, dt):
+    base = Plant.from_robot(robot, pulleys=False)
+    c = base.cables
+    plant = replace(
+        base,
+        cables=CableParameters(c.axial_stiffness, np.zeros_like(c.axial_damping), c.routing_length),
+    )
+    hold = QuinticPath([[0.1, -0.3, 1.2, 0, 0, 0]] * 2, 1.0)
+    sim = Simulator(robot, plant=plant, dt=dt, control_period=0.01 if dt > 5e-4 else 10 * dt)
+    _, rest0, _ = sim.homing(hold.sample(0.0).pose)
+    rw = plant.drives.transmission
+    # shorten three cables by 2 mm at t = 0: the platform starts out of equilibrium
+    q = np.zeros(robot.num_cables)
+    q[[0, 3, 5]] = -2e-3 / rw
+    res = sim.run(hold, motor_angles=lambda t: np.broadcast_to(q, (*np.shape(t), q.size)))
+    body = sim.body_at(0.0)
+    ltot = rest0 + rw * q + c.routing_length
+    elastic = np.sum(res.tensions**2 * ltot / (2 * c.axial_stiffness), axis=1)
+    kinetic = kinetic_energy(
+        res.pose,
+        res.twist,
+        mass=body.mass,
+        center_of_mass=body.center_of_mass,
+        inertia=body.inertia,
+    )
+    total = (
+        elastic
+        + kinetic
+        + potential_energy(res.pose, mass=body.mass, center_of_mass=body.center_of_mass)
+    )
+    assert kinetic.max() > 0.5  # it does oscillate (J)
+    return np.ptp(total) / kinetic.max()
+
+
+def test_platform_on_undamped_cables_conserves_energy(caroca):
+    """Semi-implicit Euler: the energy error stays bounded and shrinks with the step."""
+    coarse = _undamped_energy_drift(caroca, 1e-3)
+    fine = _undamped_energy_drift(caroca, 2.5e-4)
+    assert coarse < 0.1
+    assert fine < coarse / 2.5
