@@ -8,7 +8,13 @@ from typing import Any
 
 import click
 
-from cablerobot.cli.common import echo_json, json_option, parallel_robot
+from cablerobot.cli.common import (
+    degrees_option,
+    echo_json,
+    json_option,
+    parallel_robot,
+    pose_from_cli,
+)
 from cablerobot.errors import CableRobotError
 
 #: Plate thickness and width of the payloads ``--payload`` adds (m): steel plates held flat under
@@ -170,6 +176,67 @@ def simulate(
     click.echo(f"wrote {', '.join(files)} to {out}")
 
 
+@click.command("export-mjcf")
+@click.argument("robot")
+@click.option(
+    "-o", "--output", "output", required=True, type=click.Path(dir_okay=False), help="MJCF file."
+)
+@click.option(
+    "--pose",
+    nargs=6,
+    type=float,
+    default=None,
+    metavar="X Y Z ROLL PITCH YAW",
+    help="Initial platform pose (m, rad); default the robot's home pose. The cables' rest "
+    "lengths hold the platform still there.",
+)
+@degrees_option
+@click.option(
+    "--timestep",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=1e-3,
+    show_default=True,
+    help="MuJoCo time step (s).",
+)
+@click.option(
+    "--integrator",
+    type=click.Choice(["Euler", "RK4", "implicit", "implicitfast"]),
+    default="RK4",
+    show_default=True,
+    help="MuJoCo integrator.",
+)
+@json_option
+def export_mjcf(
+    robot: str,
+    output: str,
+    pose: tuple[float, ...] | None,
+    degrees: bool,
+    timestep: float,
+    integrator: str,
+    as_json: bool,
+) -> None:
+    """Export ROBOT as a MuJoCo model: the platform a free body, each cable a spatial tendon with a
+    spring-length dead band (pulls only when longer than its rest length)."""
+    import numpy as np
+
+    from cablerobot.outputs import atomic_write_text
+    from cablerobot.parallel.mjcf import homing_rest_lengths, robot_to_mjcf
+
+    r = parallel_robot(robot)
+    x0 = r.home_pose if pose is None else pose_from_cli(pose, degrees)
+    rest = homing_rest_lengths(r, x0)
+    text = robot_to_mjcf(r, pose=x0, rest_lengths=rest, timestep=timestep, integrator=integrator)
+    path = atomic_write_text(output, text)
+    if as_json:
+        echo_json({"output": str(path), "pose": x0, "rest_lengths": rest})
+        return
+    click.echo(
+        f"wrote {path}: {r.name}, platform {r.platform.mass:g} kg as a free body, "
+        f"{r.num_cables} cable tendons, rest lengths {np.round(rest, 4).tolist()} m"
+    )
+
+
 def register(group: click.Group) -> None:
-    """Add ``simulate`` to the ``cablerobot`` group."""
+    """Add ``simulate`` and ``export-mjcf`` to the ``cablerobot`` group."""
     group.add_command(simulate)
+    group.add_command(export_mjcf)

@@ -1,0 +1,67 @@
+"""MuJoCo export and the cross-check of the two simulators (open loop, same rest lengths)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from cablerobot.cli import main
+from cablerobot.parallel.mjcf import MujocoCables, compare_open_loop, robot_to_mjcf
+from cablerobot.trajectory import load_trajectory
+
+
+@pytest.fixture(scope="module")
+def test_path():
+    return load_trajectory("caroca-test")
+
+
+def test_export_loads_and_hangs_still(caroca, tmp_path):
+    out = tmp_path / "caroca.xml"
+    res = CliRunner().invoke(main, ["export-mjcf", "caroca", "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    model = mujoco.MjModel.from_xml_path(str(out))
+    assert model.ntendon == caroca.num_cables
+    assert model.nbody == 2 and model.njnt == 1 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+    assert model.body_mass[1] == pytest.approx(caroca.platform.mass)
+    np.testing.assert_allclose(model.tendon_lengthspring[:, 0], 0.0)
+    # the homing rest lengths hold the platform at the home pose
+    mj = MujocoCables(caroca)
+    for _ in range(1000):
+        mj.step()
+    assert np.max(np.abs(mj.pose - caroca.home_pose)) < 1e-6
+    assert np.all(mj.tensions > 0.0)
+
+
+def test_dead_band_makes_cables_unilateral(caroca):
+    # every rest length 1 m longer than the cable: all slack, the platform falls freely
+    long = caroca.cable_lengths(caroca.home_pose) + 1.0
+    model = mujoco.MjModel.from_xml_string(robot_to_mjcf(caroca, rest_lengths=long))
+    model.tendon_damping[:] = 0.0
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    z0 = caroca.home_pose[2]
+    assert data.qpos[2] == pytest.approx(z0 - 0.5 * 9.81 * 0.2**2, abs=2e-3)
+
+
+def test_same_scheme_agrees_to_rounding(caroca, test_path):
+    """MuJoCo's semi-implicit Euler is cablerobot's scheme: the trajectories coincide."""
+    cmp = compare_open_loop(caroca, test_path, integrator="Euler")
+    assert cmp.time[-1] == pytest.approx(60.0)
+    assert cmp.max_position_difference < 1e-9
+    assert cmp.max_orientation_difference < 1e-9
+    # and the platform really moves along the 60 s test path
+    assert np.ptp(cmp.pose_mujoco[:, 1]) > 2.5
+
+
+def test_independent_integrator_agrees_within_a_fraction_of_a_millimetre(caroca, test_path):
+    """Against MuJoCo's RK4 the difference is the integration error of semi-implicit Euler at
+    1 ms: about 0.1 mm over the 60 s test path (docs/simulation.md)."""
+    cmp = compare_open_loop(caroca, test_path, integrator="RK4")
+    assert cmp.max_position_difference < 3e-4
+    assert cmp.max_orientation_difference < 1e-6
+    # the differences are not zero: the schemes are different
+    assert cmp.max_position_difference > 1e-7
