@@ -70,8 +70,12 @@ def test_zero_radius_is_the_fixed_exit_point(rng):
     )
 
 
+def _with_reference(robot, reference):
+    return replace(robot, pulleys=replace(robot.pulleys, reference=reference))
+
+
 def test_home_pose_reference_puts_the_exit_point_on_the_file(caroca):
-    plant = Plant.from_robot(caroca)
+    plant = Plant.from_robot(_with_reference(caroca, "home_pose"))
     geo = plant.cable_geometry(caroca.home_pose)
     np.testing.assert_allclose(geo.exit_points, caroca.exit_points, atol=1e-10)
     np.testing.assert_allclose(
@@ -81,13 +85,31 @@ def test_home_pose_reference_puts_the_exit_point_on_the_file(caroca):
     other = plant.cable_geometry(np.array([-0.3, -1.4, 0.8, 0.0, 0.0, 0.0]))
     moved = np.linalg.norm(other.exit_points - caroca.exit_points, axis=1)
     assert 0.005 < moved.max() < 0.3
+    anchors = caroca.home_pose[:3] + geo.anchors
     d = swivel_points_for_exit(
-        caroca.exit_points,
-        plant.pulleys.axes,
-        plant.pulleys.radius,
-        0 * geo.anchors + caroca.home_pose[:3] + geo.anchors,
+        caroca.exit_points, plant.pulleys.axes, plant.pulleys.radius, anchors
     )
     np.testing.assert_allclose(d, plant.exit_points, atol=1e-10)
+
+
+def test_pulley_centre_reference(caroca):
+    """The default: the file's exit points are the wheels' centres at the home pose."""
+    assert caroca.pulleys.reference == "pulley_centre"
+    plant = Plant.from_robot(caroca)
+    home = caroca.home_pose
+    geo = plant.cable_geometry(home)
+    b = home[:3] + geo.anchors
+    w = b - plant.exit_points
+    w[:, 2] = 0.0
+    centres = plant.exit_points + 0.15 * w / np.linalg.norm(w, axis=1, keepdims=True)
+    np.testing.assert_allclose(centres, caroca.exit_points, atol=1e-10)
+    np.testing.assert_allclose(np.linalg.norm(geo.exit_points - centres, axis=1), 0.15)
+    # the real cables are steeper than the fixed model's: the source of Table 1's under-estimate
+    fixed = caroca.inverse_geometry(home).unit_vectors
+    assert np.all(geo.unit_vectors[:, 2] > fixed[:, 2])
+    for reference in ("home_pose", "swivel_axis"):
+        other = Plant.from_robot(_with_reference(caroca, reference))
+        assert np.max(np.abs(other.exit_points - plant.exit_points)) > 0.05
 
 
 def test_tension_is_unilateral(rng):

@@ -120,3 +120,23 @@ def test_holding_the_exit_point_between_pulley_updates_is_second_order(caroca):
     # and the pulleys do matter: with fixed exit points the platform is elsewhere
     fixed = Simulator(caroca, pulleys=False).run(traj, duration=3.0)
     assert np.max(np.abs(fixed.pose[:, :3] - held.pose[:, :3])) > 2e-4
+
+
+def _fixed_exit_mass_estimate(robot, res):
+    """The study's estimator (eq. 17, vertical force only) from the dynamometer readings, with W
+    of the controllers' fixed-exit model at the desired pose."""
+    w = robot.wrench_matrix(res.desired_pose)
+    return np.einsum("nj,nj->n", w[:, 2, :], res.measured_tensions) / 9.81
+
+
+def test_pulleys_make_the_fixed_exit_estimator_under_estimate(caroca):
+    """Picard 2018, Table 1: the mean estimate of the 366 kg platform along the test path is
+    346.8 kg (-5 %), attributed to the pulleys' moving exit points. The plant with its pulleys
+    gives a few percent under-estimate; with fixed exit points the estimate is unbiased."""
+    traj = load_trajectory("caroca-test")
+    with_pulleys = simulate(caroca, traj, seed=4)
+    fixed = simulate(caroca, traj, pulleys=False, seed=4)
+    bias = _fixed_exit_mass_estimate(caroca, with_pulleys).mean() / 366.0 - 1.0
+    unbiased = _fixed_exit_mass_estimate(caroca, fixed).mean() / 366.0 - 1.0
+    assert -0.08 < bias < -0.02
+    assert abs(unbiased) < 0.005

@@ -96,7 +96,7 @@ class PulleysSpec(StrictModel):
 
     radius: PerCableNonNegative
     axis: Vec3 | list[Vec3]
-    reference: Literal["home_pose", "swivel_axis"] = "home_pose"
+    reference: Literal["pulley_centre", "home_pose", "swivel_axis"] = "pulley_centre"
 
 
 class DynamometerSpec(StrictModel):

@@ -84,11 +84,14 @@ pulleys:
   # moves with the platform (cablerobot.parallel.simulation.cables).
   radius: 0.15
   axis: [0.0, 0.0, 1.0]
-  # exit_point A_i is where the cable leaves the pulley with the platform at home_pose (C, the
-  # workspace centre): the controllers' fixed-exit model is exact there, as after identifying the
-  # exit points at the centre, and wrong elsewhere by the pulley's motion. ("swivel_axis" would put
-  # A_i on the swivel axis instead, a constant offset of up to 2 x 150 mm on every cable.)
-  reference: home_pose
+  # exit_point A_i is the centre of the pulley wheel (with the platform at home_pose, C): the
+  # natural reading of CASPR's exit points as pulley positions. The real cable leaves the wheel
+  # 150 mm from that centre, on the platform's side, so it is steeper than the controllers' fixed
+  # model says, and its length varies with the wrap angle: the fixed-exit payload estimator then
+  # under-estimates (docs/simulation.md measures by how much, against Table 1). Alternatives:
+  # home_pose (A_i is where the cable leaves the wheel at C: the fixed model is exact at C) and
+  # swivel_axis (A_i is on the swivel axis, where the cable meets the wheel).
+  reference: pulley_centre
 
 sensors:
   # Motor encoder: 2^16 counts per motor turn (0.096 mrad, i.e. 0.14 um of cable). Our choice.

@@ -49,6 +49,7 @@ __all__ = [
     "PulleyParameters",
     "cable_tensions",
     "pulley_geometry",
+    "swivel_points_for_centre",
     "swivel_points_for_exit",
 ]
 
@@ -84,15 +85,17 @@ class PulleyParameters:
         Unit swivel axis ``k`` in Fb: the direction in which the cable travels when it arrives at the
         exit point from the winch (CAROCA: up the post, ``[0, 0, 1]``).
     reference : str
-        What the robot file's ``exit_point`` A_i is for the plant: ``"home_pose"`` — the point where
-        the cable leaves the pulley when the platform is at the robot's home pose (the controllers'
-        model is exact there, as after identifying the exit points at the workspace centre);
-        ``"swivel_axis"`` — the point where the cable meets the pulley on its swivel axis.
+        What the robot file's ``exit_point`` A_i is for the plant (the controllers' model keeps it
+        fixed): ``"pulley_centre"`` — the centre of the pulley wheel when the platform is at the
+        robot's home pose (a CAD position of the pulley); ``"home_pose"`` — the point where the
+        cable leaves the pulley with the platform at the home pose (the fixed model is exact there,
+        as after identifying the exit points at the workspace centre); ``"swivel_axis"`` — the
+        point where the cable meets the pulley on its swivel axis.
     """
 
     radius: FloatArray
     axes: FloatArray
-    reference: str = "home_pose"
+    reference: str = "pulley_centre"
 
 
 @dataclass(frozen=True)
@@ -188,6 +191,28 @@ def swivel_points_for_exit(
         step = target - t
         d = d + step
         if float(np.max(np.abs(step))) < 1e-12:
+            break
+    return d
+
+
+def swivel_points_for_centre(
+    centres: ArrayLike, axes: ArrayLike, radius: ArrayLike, anchors: ArrayLike
+) -> FloatArray:
+    """Swivel points ``D_i`` (m, 3) such that with the anchors at ``anchors`` (m, 3, Fb) the pulley
+    centres ``D + ρ e_r`` are at ``centres`` (m, 3, Fb) (fixed-point iteration)."""
+    target = as_float_array(centres, "centres", (3,))
+    k = as_float_array(axes, "axes", (3,))
+    rho = np.asarray(radius, dtype=np.float64)
+    b = as_float_array(anchors, "anchors", target.shape)
+    d = target.copy()
+    for _ in range(100):
+        w = b - d
+        w = w - np.sum(w * k, axis=-1, keepdims=True) * k
+        e_r = w / np.linalg.norm(w, axis=-1, keepdims=True)
+        new = target - rho[:, None] * e_r
+        done = float(np.max(np.abs(new - d))) < 1e-13
+        d = new
+        if done:
             break
     return d
 

@@ -13,6 +13,7 @@ from cablerobot.parallel.simulation.cables import (
     CableParameters,
     PulleyParameters,
     pulley_geometry,
+    swivel_points_for_centre,
     swivel_points_for_exit,
 )
 from cablerobot.parallel.simulation.drives import DriveParameters
@@ -124,10 +125,13 @@ class Plant:
         assert robot.sensors is not None
         exits = np.array(robot.exit_points)
         pul = robot.pulleys if pulleys else None
-        if pul is not None and pul.reference == "home_pose":
+        if pul is not None and pul.reference != "swivel_axis":
             home = robot.inverse_geometry(robot.home_pose)
             anchors = np.asarray(robot.home_pose[:3]) + home.anchors
-            exits = swivel_points_for_exit(exits, pul.axes, pul.radius, anchors)
+            place = (
+                swivel_points_for_exit if pul.reference == "home_pose" else swivel_points_for_centre
+            )
+            exits = place(exits, pul.axes, pul.radius, anchors)
         return cls(
             exit_points=exits,
             anchor_points=np.array(robot.anchor_points),
