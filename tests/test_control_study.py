@@ -85,17 +85,21 @@ def test_metrics_have_the_issue_keys(short_study: tuple[Path, dict]) -> None:
 
 
 def test_short_study_physics(short_study: tuple[Path, dict]) -> None:
-    """Even on 4 s: PD sags under the heaviest load and PDFFRT does not (study Fig. 13); the
-    estimates are close to the true masses; M2's drop is seen within the record (Fig. 11)."""
+    """Even on 4 s: PD sags under the heaviest load and PDFFRT does not (study Fig. 13, with the
+    study's measure); the fixed-exit estimate is low (Table 1's sign), the pulley-aware one close;
+    M2's drop is seen within the record (Fig. 11)."""
     _, m = short_study
     by = {(r["controller"], r["total_mass_kg"]): r for r in m["runs"]}
-    assert by[("PD", 615.0)]["z_rms_mm"] > 5.0 * by[("PDFFRT", 615.0)]["z_rms_mm"]
-    assert by[("PD", 615.0)]["z_rms_mm"] > by[("PD", 366.0)]["z_rms_mm"]
+    pd, rt = by[("PD", 615.0)], by[("PDFFRT", 615.0)]
+    assert pd["study_z_rms_mm"] > 5.0 * rt["study_z_rms_mm"]
+    assert pd["z_rms_mm"] > rt["z_rms_mm"]
+    assert pd["z_rms_mm"] > by[("PD", 366.0)]["z_rms_mm"]
     for w in MASSES:
         r = by[("PDFFRT", w)]
-        assert abs(r["mass_estimate_mean_kg"] / w - 1.0) < 0.03
-        assert abs(r["pulley_aware_mass_mean_kg"] / w - 1.0) < 0.03
+        assert -0.10 < r["mass_estimate_mean_kg"] / w - 1.0 < 0.0
+        assert abs(r["pulley_aware_mass_mean_kg"] / w - 1.0) < 0.015
     drop = m["drop"]
-    assert drop["mass_before_kg"] == pytest.approx(615.0, rel=0.03)
-    assert drop["mass_after_kg"] == pytest.approx(366.0, rel=0.03)
+    assert drop["true_mass_before_kg"] == 615.0 and drop["true_mass_after_kg"] == 366.0
+    assert drop["pulley_aware_mass_after_kg"] == pytest.approx(366.0, rel=0.015)
+    assert drop["mass_after_kg"] < drop["mass_before_kg"] - 200.0
     assert drop["settle_time_s"] is not None and drop["settle_time_s"] < 2.0

@@ -636,8 +636,8 @@ def geometric_bias(
 
     The tensions are the least-norm static ones of the *pulley* plant (``W'⁺ (−w_g)``) at each pose,
     ``u`` the true cable directions, ``û`` the fixed-exit model's; the pulleys' exit-point reference
-    is ``"home_pose"`` (the model's A_i is where the cable leaves the pulley at the home pose) or
-    ``"swivel_axis"`` (A_i on the swivel axis).
+    is ``"home_pose"`` (the model's A_i is where the cable leaves the pulley at the home pose),
+    ``"swivel_axis"`` (A_i on the swivel axis) or ``"pulley_centre"`` (A_i the wheel's centre).
 
     Parameters
     ----------
@@ -668,66 +668,106 @@ def geometric_bias(
     return ratio - 1.0
 
 
-def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
-    """Plain-language reasons for every number that falls outside its target, from the numbers."""
+REFERENCE_WORDS = {
+    "pulley_centre": "A_i at the centre of the pulley wheel",
+    "home_pose": "A_i where the cable leaves the pulley with the platform at C",
+    "swivel_axis": "A_i on the swivel axis, where the cable meets the pulley",
+}
+
+
+def _notes(summary: dict[str, Any], bias: dict[str, float], reference: str) -> list[str]:
+    """Plain-language reasons for the numbers, each sentence built from the measured values."""
     by = {(r["controller"], r["total_mass_kg"]): r for r in summary["runs"]}
+    targets = {t["target"]: t for t in summary["targets"]}
     notes: list[str] = []
     rt = [by[("PDFFRT", m)] for m in MASSES if ("PDFFRT", m) in by]
     plus = [by[("PDFF+", m)] for m in MASSES if ("PDFF+", m) in by]
     if rt:
         worst = max(r["z_max_mm"] for r in rt)
         worst_study = max(r["study_z_max_mm"] for r in rt)
-        kin = max(r["kinematic_z_max_mm"] for r in rt)
+        kin_z = max(r["kinematic_z_max_mm"] for r in rt)
+        kin_xy = max(r["kinematic_xy_max_mm"] for r in rt)
+        xy = max(r["xy_max_mm"] for r in by.values())
+        xy_study = max(r["study_xy_max_mm"] for r in by.values())
         line = (
-            f"PDFFRT's largest |z error| is {worst:.1f} mm against the simulator's true pose and "
-            f"{worst_study:.1f} mm with the study's own measure (forward geometric model from the "
-            f"encoder lengths, which is what the paper's '< 5 mm' is). "
+            f"Errors against the true pose versus the study's measure. PDFFRT's largest |z error| is "
+            f"{worst:.1f} mm against the simulator's true pose and {worst_study:.1f} mm with the "
+            "study's own measure (the fixed-exit forward geometric model solved from the encoder "
+            "lengths, which is what the paper's '< 5 mm' is); the largest x, y error of any run is "
+            f"{xy:.1f} mm against the true pose and {xy_study:.1f} mm with the study's measure. "
         )
         if plus:
             line += (
-                f"PDFF+, which knows the mass, reaches {max(r['z_max_mm'] for r in plus):.1f} mm: "
-                "the excess is not the estimator's. "
+                f"PDFF+, which knows the mass, reaches {max(r['z_max_mm'] for r in plus):.1f} mm in "
+                "z against the true pose: the difference is not the estimator's. "
             )
         line += (
-            f"It is the pulleys' kinematic error, up to {kin:.1f} mm in z: the pose given by the "
-            "pulley-aware forward model from the same encoder readings differs from the fixed-exit one "
-            "by that much. The encoders are homed at the start pose A (q = 0), where model and plant "
-            "agree; away from A the real path length over the pulley changes differently from the "
-            "fixed-exit model's length, most at mid-path (C). A controller fed by the encoders and "
-            "the fixed-exit model cannot see this error, and the study's error measure cannot either."
+            f"It is the pulleys' kinematic error, up to {kin_z:.1f} mm in z and {kin_xy:.1f} mm in "
+            "x, y: the pulley-aware forward geometric model and the fixed-exit one, solved from the "
+            "same encoder readings, differ by that much. The encoders are homed at the start pose A "
+            "(q = 0), where model and plant agree; away from A the real path length over the pulley "
+            "changes differently from the fixed-exit model's length. A controller fed by the "
+            "encoders and the fixed-exit model cannot see this error, and the study's error measure "
+            "cannot either: the paper's accuracy figures are relative to the model, as ours with the "
+            "study's measure are. We did not change the plant to remove it."
         )
-        if worst >= 5.0:
-            line = "Not met against the true pose: " + line
         notes.append(line)
+    pd = by.get(("PD", 615.0))
+    red = targets.get("RMS z reduction vs PD at 615 kg, PDFFRT")
+    red_s = targets.get("RMS z reduction vs PD at 615 kg, PDFFRT (study's measure)")
+    if pd is not None and red is not None and red_s is not None and ("PDFFRT", 615.0) in by:
+        floor = by[("PDFFRT", 615.0)]["z_rms_mm"]
+        notes.append(
+            f"At 615 kg PDFFRT reduces PD's RMS z error by {red['value']:.1f} % against the true "
+            f"pose and by {red_s['value']:.1f} % with the study's measure (paper: 91 %). Against the "
+            f"true pose every feedforward controller keeps an RMS of about {floor:.0f} mm, the "
+            "kinematic error above, which no controller on the fixed-exit model removes; the "
+            "reduction achieved by the feedforward is what the study's measure shows."
+        )
+    gap = targets.get("|RMS z(PDFFRT) − RMS z(PDFF+)|, worst mass")
+    if gap is not None and ("PDFFRT", 615.0) in by and ("PDFF+", 615.0) in by:
+        a, b = by[("PDFFRT", 615.0)], by[("PDFF+", 615.0)]
+        notes.append(
+            f"PDFFRT against PDFF+ (Fig. 15): their RMS z errors differ by at most {gap['value']:.2f} mm "
+            f"against the true pose. With the study's measure PDFFRT is {a['study_z_rms_mm']:.1f} mm "
+            f"RMS at 615 kg and PDFF+ {b['study_z_rms_mm']:.1f} mm: the fixed-exit estimate is low by "
+            "about the factor by which the fixed-exit W⁺ under-states the real vertical force per "
+            "newton of tension (geometric ratio "
+            f"{a['geometric_ratio_mean']:.3f}), so the estimated mass in the fixed-exit feedforward "
+            "produces about the right real force, while the true mass over-compensates and the PD "
+            "has to correct it."
+        )
     rows = summary.get("table1", [])
     if rows:
         errs = ", ".join(f"{r['error_pct']:+.2f} % at {r['total_mass_kg']:.0f} kg" for r in rows)
         aware = ", ".join(f"{r['pulley_aware_error_pct']:+.2f} %" for r in rows)
         few = all(-10.0 <= r["error_pct"] <= -1.0 for r in rows)
-        notes.append(
-            ("" if few else "Table 1's bias is not reproduced: ")
-            + f"the study's estimator (fixed exit points, desired pose) errs by {errs} (paper: −5, −4, "
-            f"−5 %); the pulley-aware one by {aware}. Geometry alone explains the fixed-exit bias: the "
-            "vertical tension resultant seen through the model's cable directions is "
-            f"{bias['home_pose'] * 100:+.2f} % of the true one along the path with the preset's exit "
-            "points (A_i where the cable leaves the pulley with the platform at C), but "
-            f"{bias['swivel_axis'] * 100:+.2f} % if A_i were taken on the pulleys' swivel axes. The real "
-            "cable leaves its pulley further in and higher than a swivel-axis exit point, so it is "
-            "steeper than modelled and the model sees less vertical force: the sign of the study's "
-            "bias, whose size (−4 to −5 %) lies between the two placements. What remains (a few "
-            "tenths of a percent either way) is the dynamometers' calibration error, drawn per run "
-            "(gain STD 0.5 %, offset STD 5 N per sensor): the pulley-aware estimator, free of the "
-            "geometric bias, errs by as much. We keep the simulator's plant as it is rather than move the exit points "
-            "to match the paper."
+        others = "; ".join(
+            f"{bias[ref] * 100:+.2f} % with {REFERENCE_WORDS[ref]}"
+            for ref in REFERENCE_WORDS
+            if ref != reference and ref in bias
         )
-    pd = by.get(("PD", 615.0))
+        notes.append(
+            ("Table 1 is reproduced: " if few else "Table 1's bias is not reproduced: ")
+            + f"the study's estimator (fixed exit points, desired pose) errs by {errs} (paper: −5, "
+            f"−4, −5 %); the pulley-aware one by {aware}. Geometry alone explains the fixed-exit "
+            "bias: with the true tensions and pose, the vertical tension resultant seen through the "
+            "model's cable directions is, on average along the path, "
+            f"{bias[reference] * 100:+.2f} % of the true one with the preset's exit points "
+            f"({REFERENCE_WORDS[reference]}); for comparison {others}. The real cable leaves its "
+            "pulley on the platform's side of the model's exit point and higher, so it is steeper "
+            "than modelled and the model sees less vertical force. What remains beyond geometry (a "
+            "few tenths of a percent) is the dynamometers' calibration error, drawn per run (gain "
+            "STD 0.5 %, offset STD 5 N per sensor): the pulley-aware estimator, free of the "
+            "geometric bias, errs by as much."
+        )
     if pd is not None:
         notes.append(
-            f"PD's RMS z error at 615 kg is {pd['z_rms_mm']:.1f} mm (paper: 60 mm). The PD gains were "
-            "chosen once on the empty platform by a stated criterion (largest static sag of the MP "
-            "alone ≤ 40 mm along the path; robot file, control section), not fitted to the paper's "
-            "60 mm; the reductions by PDFF and PDFFRT are ratios and do not depend on that choice to "
-            "first order (the PD's sag is proportional to the uncompensated weight)."
+            f"PD's RMS z error at 615 kg is {pd['z_rms_mm']:.1f} mm against the true pose and "
+            f"{pd['study_z_rms_mm']:.1f} mm with the study's measure (paper: 60 mm). The PD gains "
+            "were chosen once on the empty platform by a stated criterion (largest static sag of the "
+            "MP alone ≤ 40 mm along the path; robot file, control section), not fitted to the "
+            "paper's 60 mm."
         )
     rot = summary.get("rotation")
     if rot is not None:
@@ -739,10 +779,13 @@ def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
     drop = summary.get("drop")
     if drop is not None:
         notes.append(
-            "settle_time_s is measured from the release until the estimate stays within 2 % of its "
-            f"settled value ({drop['mass_after_kg']:.1f} kg, the mean of the last second); against the "
-            f"true new mass ({drop['true_mass_after_kg']:.0f} kg) it is "
-            f"{_fmt_s(drop['settle_time_true_mass_s'])}."
+            "M2 drop: settle_time_s is measured from the release until the estimate stays within "
+            f"2 % of its settled value ({drop['mass_after_kg']:.1f} kg, the mean of the last second): "
+            f"{_fmt_s(drop['settle_time_s'])}. Against the true new mass "
+            f"({drop['true_mass_after_kg']:.0f} kg) the fixed-exit estimate is "
+            f"{_fmt_s(drop['settle_time_true_mass_s'])}, being biased as in Table 1; the pulley-aware "
+            f"one settles within 2 % of the true new mass in "
+            f"{_fmt_s(drop['pulley_aware_settle_time_true_mass_s'])}."
         )
     missed = [t["target"] for t in summary["targets"] if t["met"] is False]
     if missed:
@@ -751,7 +794,7 @@ def _notes(summary: dict[str, Any], bias: dict[str, float]) -> list[str]:
 
 
 def _fmt_s(v: float | None) -> str:
-    return "never within the record" if v is None else f"{v:.2f} s"
+    return "never within 2 % in the record" if v is None else f"{v:.2f} s"
 
 
 def reproduce(
@@ -790,19 +833,21 @@ def reproduce(
     robot = load_parallel_robot("caroca")
     path = _trajectory("trajectory").sample(np.arange(0.0, 30.0, 0.5)).pose
     com = np.array([0.0, 0.0, (249.0 * (PLATFORM_UNDERSIDE - PLATE_THICKNESS / 2)) / 615.0])
-    bias_series = {
-        ref: geometric_bias(robot, path, 615.0, com, ref) for ref in ("home_pose", "swivel_axis")
-    }
+    assert robot.pulleys is not None
+    reference = str(robot.pulleys.reference)
+    bias_series = {ref: geometric_bias(robot, path, 615.0, com, ref) for ref in REFERENCE_WORDS}
     bias = {ref: float(np.mean(v)) for ref, v in bias_series.items()}
     summary["geometric_bias_615_kg"] = {
-        "reference_home_pose_mean_pct": bias["home_pose"] * 100.0,
-        "reference_swivel_axis_mean_pct": bias["swivel_axis"] * 100.0,
-        "reference_swivel_axis_min_pct": float(np.min(bias_series["swivel_axis"]) * 100.0),
-        "reference_swivel_axis_max_pct": float(np.max(bias_series["swivel_axis"]) * 100.0),
+        "preset_reference": reference,
+        **{f"reference_{ref}_mean_pct": v * 100.0 for ref, v in bias.items()},
+        **{f"reference_{ref}_min_pct": float(np.min(v) * 100.0) for ref, v in bias_series.items()},
+        **{f"reference_{ref}_max_pct": float(np.max(v) * 100.0) for ref, v in bias_series.items()},
     }
-    notes = _notes(summary, bias)
+    notes = _notes(summary, bias, reference)
     summary["notes"] = notes
-    figs = figures(results, bias_time=np.arange(0.0, 30.0, 0.5), bias_series=bias_series)
+    figs = figures(
+        results, bias_time=np.arange(0.0, 30.0, 0.5), bias_series=bias_series, reference=reference
+    )
     gains = robot.control
     assert gains is not None
     setup = {

@@ -42,10 +42,12 @@ def figures(
     *,
     bias_time: np.ndarray | None = None,
     bias_series: dict[str, np.ndarray] | None = None,
+    reference: str = "",
 ) -> dict[str, tuple[str, str]]:
     """All figures: ``{name: (caption, base64 PNG)}``.
 
-    ``bias_series`` maps an exit-point reference (``home_pose``, ``swivel_axis``) to the
+    ``bias_series`` maps an exit-point reference (``pulley_centre``, ``home_pose``,
+    ``swivel_axis``; ``reference`` the preset's) to the
     geometry-only relative error of the fixed-exit estimator along the path at ``bias_time`` (s).
     """
     out: dict[str, tuple[str, str]] = {}
@@ -252,18 +254,21 @@ def figures(
             label=f"estimate error, {m:.0f} kg",
         )
     if bias_time is not None and bias_series is not None:
-        for ref, label in (
-            ("home_pose", "A_i at the exit at C (preset)"),
-            ("swivel_axis", "A_i on the swivel axis"),
-        ):
-            if ref in bias_series:
-                ax.plot(
-                    bias_time,
-                    bias_series[ref] * 100,
-                    "k--" if ref == "swivel_axis" else "k:",
-                    lw=1.2,
-                    label=f"geometry, 615 kg, {label}",
-                )
+        styles = {"pulley_centre": "k-", "home_pose": "k:", "swivel_axis": "k--"}
+        words = {
+            "pulley_centre": "A_i = wheel centre",
+            "home_pose": "A_i = exit at C",
+            "swivel_axis": "A_i on the swivel axis",
+        }
+        for ref, series in bias_series.items():
+            mark = " (preset)" if ref == reference else ""
+            ax.plot(
+                bias_time,
+                series * 100,
+                styles.get(ref, "k-."),
+                lw=1.6 if ref == reference else 1.0,
+                label=f"geometry, 615 kg, {words.get(ref, ref)}{mark}",
+            )
     for paper in PAPER["table1"].values():
         ax.axhline(-paper["error_pct"], color="0.5", lw=0.5)
     ax.set(
@@ -275,10 +280,10 @@ def figures(
         "Σ tᵢ ûᵢz / Σ tᵢ uᵢz − 1: the vertical tension resultant seen through the model's fixed-exit "
         "directions û against the true directions u (true tensions and pose of the PDFFRT runs), beside "
         "the estimator's relative error. Black: the same geometric ratio along the outbound path at "
-        "615 kg for the two placements of the model's exit points on the pulleys (static least-norm "
-        "tensions). Grey lines: the paper's −4 % and −5 %. Where the cable really leaves the pulley "
-        "is further in and higher than a swivel-axis exit point, so the cable is steeper than "
-        "modelled and the model sees less vertical force.",
+        "615 kg for three placements of the model's exit points on the pulleys (static least-norm "
+        "tensions; thick: the preset's). Grey lines: the paper's −4 % and −5 %. The cable really "
+        "leaves the pulley on the platform's side of the model's exit point and higher, so it is "
+        "steeper than modelled and the model sees less vertical force.",
         _png(fig),
     )
     return out
