@@ -180,3 +180,24 @@ def test_study_controllers_are_available_to_simulate(caroca: ParallelRobot) -> N
     plus = factories["PDFF+"](setup)
     assert isinstance(plus, PDFFPlusController) and plus.mass == 615.0
     assert isinstance(factories["PDFFRT"](setup), PDFFRTController)
+
+
+def test_pulley_aware_pdffrt_balances_the_real_cables(caroca: ParallelRobot) -> None:
+    """Beyond the study: the pulley-aware feedforward's tensions hold the platform through the
+    real (pulley) cable directions, W' t = −w_g, where the fixed-exit one is off by the bias."""
+    from cablerobot.parallel.simulation import Plant
+
+    m = caroca.num_cables
+    w_true = Plant.from_robot(caroca, pulleys=True).cable_geometry(START).wrench_matrix
+    tensions = np.linalg.pinv(w_true) @ -caroca.gravity_wrench(START, mass=615.0)
+    reading = Reading(np.zeros(m), np.zeros(m), tensions)
+    aware = make_controller("PDFFRT-pulleys", caroca, hold(caroca))
+    fixed = make_controller("PDFFRT", caroca, hold(caroca))
+    k = caroca.control.transmission  # type: ignore[union-attr]
+    tau_a, tau_f = aware(0.0, reading), fixed(0.0, reading)
+    assert aware.telemetry["mass_estimate"] == pytest.approx(615.0, rel=1e-9)
+    np.testing.assert_allclose(aware.telemetry["tau_pd"], 0.0, atol=1e-12)  # homed on its model
+    balance = w_true @ (-tau_a / k) + caroca.gravity_wrench(START, mass=615.0)
+    np.testing.assert_allclose(balance, 0.0, atol=1e-6)
+    assert fixed.telemetry["mass_estimate"] < 0.99 * 615.0
+    assert np.all(np.isfinite(tau_f))

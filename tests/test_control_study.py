@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from cablerobot.parallel.study import (
+    BEYOND_KEY,
     CONTROLLER_NAMES,
     MASSES,
     _causal_low_pass,
@@ -46,8 +47,11 @@ def test_study_runs_cover_the_paper() -> None:
     runs = study_runs()
     keys = {r.key for r in runs}
     assert {f"{c}-{m:.0f}" for c in CONTROLLER_NAMES for m in MASSES} <= keys
-    assert {"rotation", "drop"} <= keys
-    assert len({r.seed for r in runs}) == len(runs)
+    assert {"rotation", "drop", BEYOND_KEY} <= keys
+    study = [r for r in runs if r.key != BEYOND_KEY]
+    assert len({r.seed for r in study}) == len(study)
+    seeds = {r.key: r.seed for r in runs}
+    assert seeds[BEYOND_KEY] == seeds["PDFFRT-615"]  # same plant and sensors, other model
 
 
 @pytest.fixture(scope="module")
@@ -103,3 +107,6 @@ def test_short_study_physics(short_study: tuple[Path, dict]) -> None:
     assert drop["pulley_aware_mass_after_kg"] == pytest.approx(366.0, rel=0.015)
     assert drop["mass_after_kg"] < drop["mass_before_kg"] - 200.0
     assert drop["settle_time_s"] is not None and drop["settle_time_s"] < 2.0
+    beyond = m["pulley_aware_controller"]
+    assert beyond["controller"] == "PDFFRT-pulleys"
+    assert abs(beyond["mass_estimate_mean_kg"] / 615.0 - 1.0) < 0.015

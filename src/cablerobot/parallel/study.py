@@ -83,6 +83,8 @@ DROP_DURATION = 6.0
 PLATE_THICKNESS = 0.04
 PLATE_WIDTH = 1.0
 PLATFORM_UNDERSIDE = -0.5
+#: Key of the run beyond the study: PDFFRT on the pulley-aware model, 615 kg, PDFFRT-615's seed.
+BEYOND_KEY = "PDFFRT-pulleys-615"
 #: Samples (control periods) between two forward-geometry solves in the analysis.
 FGM_STRIDE = 5
 
@@ -132,6 +134,7 @@ def study_runs(duration: float | None = None) -> list[RunSpec]:
         for j, c in enumerate(CONTROLLER_NAMES)
         for i, m in enumerate(MASSES)
     ]
+    runs.append(RunSpec(BEYOND_KEY, "trajectory", "PDFFRT-pulleys", 615.0, duration, 122))
     runs.append(RunSpec("rotation", "rotation", "PDFFRT", 366.0, duration, 200))
     drop = (
         DROP_DURATION if duration is None else min(DROP_DURATION, max(duration, DROP_RELEASE + 1.0))
@@ -439,6 +442,24 @@ def summarise(results: dict[str, dict[str, Any]]) -> dict[str, Any]:
     drop = results.get("drop", {}).get("metrics")
     if drop is not None:
         out["drop"] = drop["drop"]
+    beyond = results.get(BEYOND_KEY, {}).get("metrics")
+    if beyond is not None:
+        out["pulley_aware_controller"] = {
+            k: beyond[k]
+            for k in (
+                "controller",
+                "total_mass_kg",
+                "z_rms_mm",
+                "z_max_mm",
+                "z_std_mm",
+                "xy_max_mm",
+                "study_z_rms_mm",
+                "study_z_max_mm",
+                "mass_estimate_mean_kg",
+                "mass_estimate_std_kg",
+                "mass_estimate_error_pct",
+            )
+        }
     table1 = []
     for m in MASSES:
         r = by.get(("PDFFRT", m))
@@ -502,6 +523,18 @@ def _targets(by: dict[tuple[str, float], dict[str, Any]], out: dict[str, Any]) -
                 gap,
                 "≤ 1 mm",
                 gap <= 1.0,
+                "close (Fig. 15)",
+            )
+        )
+        gap_s = max(
+            abs(a["study_z_rms_mm"] - b["study_z_rms_mm"]) for a, b in zip(rt, plus, strict=True)
+        )
+        t.append(
+            _target(
+                "|RMS z(PDFFRT) − RMS z(PDFF+)|, worst mass (study's measure)",
+                gap_s,
+                "—",
+                None,
                 "close (Fig. 15)",
             )
         )
@@ -578,6 +611,26 @@ def _targets(by: dict[tuple[str, float], dict[str, Any]], out: dict[str, Any]) -
                 "within 1 %",
                 abs(row["pulley_aware_error_pct"]) <= 1.0,
                 "— (study's future work)",
+            )
+        )
+    if "pulley_aware_controller" in out:
+        pa = out["pulley_aware_controller"]
+        t.append(
+            _target(
+                "beyond the study: PDFFRT on the pulley-aware model, 615 kg, max |z| (true pose)",
+                pa["z_max_mm"],
+                "< 5 mm",
+                pa["z_max_mm"] < 5.0,
+                "—",
+            )
+        )
+        t.append(
+            _target(
+                "beyond the study: PDFFRT on the pulley-aware model, 615 kg, max |x|, |y| (true pose)",
+                pa["xy_max_mm"],
+                "< 10 mm",
+                pa["xy_max_mm"] < 10.0,
+                "—",
             )
         )
     if "rotation" in out:
@@ -736,6 +789,17 @@ def _notes(summary: dict[str, Any], bias: dict[str, float], reference: str) -> l
             f"{a['geometric_ratio_mean']:.3f}), so the estimated mass in the fixed-exit feedforward "
             "produces about the right real force, while the true mass over-compensates and the PD "
             "has to correct it."
+        )
+    pa = summary.get("pulley_aware_controller")
+    if pa is not None:
+        notes.append(
+            "Beyond the study, the same PDFFRT on a pulley-aware model (desired motor angles from "
+            "the wrapped path lengths, feedforward and estimator with W'; the robot file's pulley "
+            f"section, same plant and seed as PDFFRT-615) keeps the true z error at "
+            f"{pa['z_rms_mm']:.1f} mm RMS, {pa['z_max_mm']:.1f} mm max, and x, y within "
+            f"{pa['xy_max_mm']:.1f} mm, and estimates {pa['mass_estimate_mean_kg']:.1f} kg "
+            f"({pa['mass_estimate_error_pct']:+.2f} %): the misses against the true pose above are the "
+            "fixed-exit model's, which the study names as future work."
         )
     rows = summary.get("table1", [])
     if rows:

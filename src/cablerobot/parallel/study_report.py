@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from cablerobot.parallel.study import CONTROLLER_NAMES, DROP_RELEASE, MASSES, PAPER
+from cablerobot.parallel.study import BEYOND_KEY, CONTROLLER_NAMES, DROP_RELEASE, MASSES, PAPER
 
 _COLOURS = {"PD": "#d62728", "PDFF": "#ff7f0e", "PDFFRT": "#1f77b4", "PDFF+": "#2ca02c"}
 
@@ -172,6 +172,15 @@ def figures(
             lw=1.0,
             label="pulley-aware FGM − fixed-exit FGM (same encoders)",
         )
+        beyond = s.get(BEYOND_KEY)
+        if beyond is not None:
+            ax.plot(
+                beyond["t"],
+                beyond["z_err_mm"],
+                color="#2ca02c",
+                lw=1.0,
+                label="PDFFRT on the pulley-aware model (beyond the study), true pose − desired",
+            )
         ax.set(
             xlabel="time (s)", ylabel="z (mm)", title="PDFFRT, 615 kg: what the encoders cannot see"
         )
@@ -182,7 +191,7 @@ def figures(
             "the difference between the pulley-aware and the fixed-exit forward geometric models "
             "solved from the same encoder readings: the true error is the study's measure plus the "
             "pulleys' kinematic error, which the fixed-exit model (controller and measure alike) "
-            "does not see.",
+            "does not see. Green: the same controller on a pulley-aware model (beyond the study).",
             _png(fig),
         )
 

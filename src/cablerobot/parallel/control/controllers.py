@@ -177,8 +177,15 @@ class MotorSpaceController:
         self._grid_pose = np.ascontiguousarray(s.pose, dtype=float)
         self._grid_twist = np.ascontiguousarray(s.twist, dtype=float)
         self._grid_accel = np.ascontiguousarray(s.twist_rate, dtype=float)
-        self.l_zero = robot.cable_lengths(self._grid_pose[0])
+        self.l_zero = self.model_geometry(self._grid_pose[0])[0].copy()
         self.telemetry: dict[str, float | FloatArray] = {}
+
+    def model_geometry(self, pose: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The controller's model at one pose: cable lengths ``(m,)`` (m) and ``W`` ``(6, m)``.
+
+        Fixed exit points (eq. 1–4), as in the study.
+        """
+        return _geometry_t(self._a_t, self._b_t, pose)
 
     def reset(self, initial_motor_angles: FloatArray | None = None) -> None:
         """Start a new run (clears the telemetry; PDFFRT also restarts its estimator)."""
@@ -208,7 +215,7 @@ class MotorSpaceController:
         """Motor torques ``(m,)`` (N·m, positive unwinding) for the measurements at time ``t`` (s)."""
         g = self.gains
         pose, twist, accel = self.desired(t)
-        lengths, w = _geometry_t(self._a_t, self._b_t, pose)
+        lengths, w = self.model_geometry(pose)
         q = measurements.motor_angles
         qdot = measurements.motor_speeds
         q_d = (lengths - self.l_zero) / self._k
@@ -308,6 +315,47 @@ class PDFFRTController(MotorSpaceController):
         return float(state[0])
 
 
+class PulleyAwarePDFFRTController(PDFFRTController):
+    """PDFFRT on a pulley-aware model — beyond the study, not one of its controllers.
+
+    Same law and estimator as :class:`PDFFRTController`, but the controller's model of the cables
+    runs over the swivel pulleys of the robot file's ``pulleys`` section
+    (:func:`~cablerobot.parallel.control.pulleys.pulley_geometry`): desired motor angles from the
+    wrapped path lengths, ``q̇_d`` from ``J' = −W'ᵀ``, feedforward with ``W'⁺`` and the estimator
+    with ``W'``, all at the desired pose. It shows what the study's fixed-exit model costs.
+    """
+
+    name = "PDFFRT-pulleys"
+
+    def __init__(
+        self,
+        robot: ParallelRobot,
+        trajectory: DesiredTrajectory,
+        gains: ControlParameters | None = None,
+    ) -> None:
+        from cablerobot.parallel.control.pulleys import Pulleys
+        from cablerobot.parallel.simulation.plant import Plant
+
+        if getattr(robot, "pulleys", None) is None:
+            raise CableRobotError(
+                f"robot {robot.name!r} has no `pulleys` section; the pulley-aware controller needs it"
+            )
+        plant = Plant.from_robot(robot, pulleys=True)
+        assert plant.pulleys is not None
+        self.pulleys = Pulleys(
+            swivel_points=np.asarray(plant.exit_points),
+            swivel_axes=-np.asarray(plant.pulleys.axes),
+            radii=np.asarray(plant.pulleys.radius),
+        )
+        self._anchors = np.asarray(robot.anchor_points)
+        super().__init__(robot, trajectory, gains)
+
+    def model_geometry(self, pose: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Wrapped path lengths ``(m,)`` and ``W'`` ``(6, m)`` at one pose (pulley-aware)."""
+        geo = self.pulleys.geometry(self._anchors, pose)
+        return geo.lengths, geo.wrench_matrix
+
+
 #: The controllers by the study's names.
 CONTROLLERS: dict[str, type[MotorSpaceController]] = {
     "PD": PDController,
@@ -325,12 +373,18 @@ def make_controller(
     gains: ControlParameters | None = None,
     true_mass: float | None = None,
 ) -> MotorSpaceController:
-    """Build a controller by its study name (``PD``, ``PDFF``, ``PDFFRT``, ``PDFF+``).
+    """Build a controller by its study name (``PD``, ``PDFF``, ``PDFFRT``, ``PDFF+``), or
+    ``PDFFRT-pulleys`` (:class:`PulleyAwarePDFFRTController`, beyond the study).
 
     ``true_mass`` (kg) is required by ``PDFF+`` and ignored by the others.
     """
+    if name == PulleyAwarePDFFRTController.name:
+        return PulleyAwarePDFFRTController(robot, trajectory, gains)
     if name not in CONTROLLERS:
-        raise CableRobotError(f"unknown controller {name!r}; expected one of {sorted(CONTROLLERS)}")
+        raise CableRobotError(
+            f"unknown controller {name!r}; expected one of "
+            f"{[*sorted(CONTROLLERS), PulleyAwarePDFFRTController.name]}"
+        )
     if name == "PDFF+":
         if true_mass is None:
             raise CableRobotError("controller 'PDFF+' needs the true mass (true_mass, kg)")
