@@ -23,6 +23,7 @@ from scipy.linalg import lstsq
 from _bench import Row, per_call_times
 from cablerobot import load_robot
 from cablerobot.parallel.control.controllers import GRAVITY_6, PDFFRTController
+from cablerobot.parallel.study import study_runs
 from cablerobot.trajectory import load_trajectory
 
 STEPS = 3000
@@ -114,7 +115,8 @@ def run() -> list[Row]:
     if proc.returncode == 0:
         rows.append(
             Row(
-                "cablerobot reproduce caroca (14 simulated runs, 2 processes), wall time",
+                f"cablerobot reproduce caroca ({len(study_runs())} simulated runs, 2 processes), "
+                "wall time",
                 wall,
                 "s",
                 target="≤ 60 s on 2 cores",

@@ -8,7 +8,10 @@ controllers' model without them (fixed exit points), like the real robot:
 - the rotation test ``caroca-rotation`` (15° about x, then y, then z, then 10° about all three; MP
   alone, PDFFRT), as in the study's Fig. 10;
 - the sudden drop of M2 (MP + M2 held still at C = (0, 0, 1.3) m, M2 released at 2 s; PDFFRT), as
-  in Fig. 11.
+  in Fig. 11;
+- beyond the study, PDFFRT on a pulley-aware model
+  (:class:`~cablerobot.parallel.control.controllers.PulleyAwarePDFFRTController`) at 615 kg, with
+  the plant and seed of PDFFRT-615, to separate the controllers from the fixed-exit model's error.
 
 The payloads are steel plates held flat under the platform (the study's magnets), so M1 and M2 move
 the centre of mass down. Every run has its own fixed seed (sensor calibration errors and noise).
@@ -22,6 +25,8 @@ What is measured (:func:`analyse_run`), every control period:
   points) and, beyond the study, the same filtered estimator fed with the pulley-aware ``W'`` at
   the pose of the pulley-aware forward geometric model (also from the encoders), plus the full 3-D
   centre of mass by least squares over the run (:func:`~cablerobot.parallel.control.estimation.estimate_payload_full`);
+- the pulleys' kinematic error: the pulley-aware minus the fixed-exit forward geometric model, both
+  solved from the same encoder readings;
 - why the fixed-exit estimate is low: the ratio ``Σ t_i û_iz / Σ t_i u_iz`` of the vertical
   tension resultant seen through the model's cable directions ``û`` to the true one, with the true
   tensions and the true pose — a purely geometric number.
