@@ -10,7 +10,8 @@ inertia, and the orientation quaternion is advanced by the exact exponential of 
 Control: every ``control_period`` (10 ms by default, a whole number of physics steps) the sensors
 are read (:class:`~cablerobot.parallel.simulation.interface.Measurements`), the controller is called
 and its torques are held (zero-order hold) after saturation at the drives' peak torque; a drive at
-its speed limit refuses torque that would speed it up further. Everything random (sensor noise and
+its speed limit refuses torque that would speed it up further, and a motor's speed never exceeds
+the limit (the servo drive's fast speed loop holds it there, absorbing the excess). Everything random (sensor noise and
 calibration errors) comes from one ``numpy.random.Generator`` seeded by ``seed``: a run is
 deterministic for a seed.
 
@@ -364,6 +365,8 @@ class Simulator:
         er = np.empty((3, m))
         tau_hold = np.zeros(m)
         drive_acc = np.zeros(m)
+        ds_max = speed_limit * rw * dt
+        limit_speed = False
         xe = np.empty((2, m))  # [e ; dt ė]
         ye = np.empty((2, m))
         coef = np.vstack([ea, ca_dt])
@@ -546,6 +549,12 @@ class Simulator:
                     if over.any():
                         tau_hold[over] = 0.0
                     rec_tau[k] = tau_hold
+                    # the speed clamp is needed only if a motor could reach the limit this period
+                    reach = (
+                        np.abs(qd_true)
+                        + self.control_period * (np.abs(tau_hold) + 2.0 * rw * tens) / jd
+                    )
+                    limit_speed = bool(np.any(reach >= speed_limit))
                     mul(dtau, tau_hold, out=drive_acc)
                     tel = getattr(controller, "telemetry", None)
                     if tel:
@@ -577,6 +586,9 @@ class Simulator:
                 minimum(tmp2, stick, out=tmp2)
                 sub(tmp, tmp2, out=tmp)
                 mul(tmp, visc, out=ds)
+                if limit_speed:
+                    maximum(ds, -ds_max, out=ds)
+                    minimum(ds, ds_max, out=ds)
                 lens += ds
 
             # ---- platform: Newton–Euler about the composite centre of mass
