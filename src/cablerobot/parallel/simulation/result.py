@@ -164,6 +164,7 @@ class SimulationResult:
         from matplotlib.figure import Figure
 
         t = self.time
+        m = self.tensions.shape[1]
         if kind == "overview":
             fig = Figure(figsize=(10, 9), layout="constrained")
             ax = fig.subplots(4, 1, sharex=True)
@@ -172,8 +173,9 @@ class SimulationResult:
                 ax[0].plot(t, err[:, i], label=axis)
             ax[0].set_ylabel("position error (mm)")
             ax[0].legend(loc="upper right", ncols=3)
-            ax[1].plot(t, self.tensions, lw=0.8)
+            ax[1].plot(t, self.tensions, lw=0.8, label=[f"{i + 1}" for i in range(m)])
             ax[1].set_ylabel("tension (N)")
+            ax[1].legend(loc="upper right", ncols=m, fontsize="small", title="cable")
             ax[2].plot(t, self.torques, lw=0.8)
             ax[2].set_ylabel("motor torque (N·m)")
             ax[3].plot(t, self.carried_mass, "k--", label="carried mass")
@@ -188,7 +190,6 @@ class SimulationResult:
             )
             return fig
         if kind == "tensions":
-            m = self.tensions.shape[1]
             fig = Figure(figsize=(10, 1.6 * m), layout="constrained")
             ax = fig.subplots(m, 1, sharex=True, squeeze=False)[:, 0]
             for i in range(m):
