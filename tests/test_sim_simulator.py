@@ -140,3 +140,30 @@ def test_pulleys_make_the_fixed_exit_estimator_under_estimate(caroca):
     unbiased = _fixed_exit_mass_estimate(caroca, fixed).mean() / 366.0 - 1.0
     assert -0.08 < bias < -0.02
     assert abs(unbiased) < 0.005
+
+
+class HoldHoming:
+    """Holds the homing tensions exactly (torque −(R/r) t₀): with friction the motors stick."""
+
+    def __init__(self, sim, pose):
+        self.tau = -sim.plant.drives.transmission * sim.homing(pose)[2]
+
+    def __call__(self, t, measurements):
+        assert not measurements.tensions.flags.writeable
+        return self.tau
+
+
+@pytest.mark.parametrize("tilt", [0.0, 0.4])
+def test_loop_geometry_matches_the_plant_geometry(caroca, tilt):
+    """The inner loop's cable paths are the plant's: held at the homing torques, the platform stays
+    at the start pose (vertical swivel axes, and tilted ones that take the general branch)."""
+    from dataclasses import replace
+
+    axes = np.tile([np.sin(tilt), 0.0, np.cos(tilt)], (8, 1))
+    robot = replace(caroca, pulleys=replace(caroca.pulleys, axes=axes))
+    pose = np.array([0.2, -0.5, 1.1, 0.02, -0.03, 0.05])
+    hold = QuinticPath([pose, pose], 1.0)
+    sim = Simulator(robot, pulley_update_period=1e-3)
+    res = sim.run(hold, HoldHoming(sim, pose))
+    assert np.max(np.abs(res.pose - pose)) < 1e-9
+    np.testing.assert_allclose(res.tensions[-1], sim.homing(pose)[2], rtol=1e-6)

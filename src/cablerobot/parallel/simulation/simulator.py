@@ -539,6 +539,8 @@ class Simulator:
                     q_meas, qd_meas = enc.read(q_true)
                     t_meas = dyn.read(tens)
                     rec_qm[k], rec_qdm[k], rec_t_meas[k] = q_meas, qd_meas, t_meas
+                    for arr in (q_meas, qd_meas, t_meas):
+                        arr.setflags(write=False)
                     cmd = as_torques(
                         controller(float(t_now), Measurements(q_meas, qd_meas, t_meas)), m
                     )
