@@ -25,6 +25,7 @@ COMMAND_MODULES = [
     "cablerobot.cli.reproduce",
     "cablerobot.cli.simulate",
     "cablerobot.cli.demo",
+    "cablerobot.cli.statics",
 ]
 
 
