@@ -304,11 +304,11 @@ class Simulator:
         n_pul = self.pulley_update_steps
 
         # ---------------- state
+        work = np.zeros((5, m))
         px, py, pz = (float(v) for v in x0[:3])
         qw, qx, qy, qz = _quat_from_rpy(x0[3:])
         vx = vy = vz = 0.0
         wx = wy = wz = 0.0
-        ds = np.zeros(m)  # dt (R / r) q̇
         q_presc = np.zeros((0, m))
         if open_loop:
             assert motor_angles is not None
@@ -321,6 +321,9 @@ class Simulator:
             lens += q_presc[0]
             ds_presc = np.zeros_like(q_presc)
             ds_presc[1:] = np.diff(q_presc, axis=0)
+
+        ds = work[2]  # dt (R / r) q̇, the drives' state (with lens)
+        if open_loop:
             ds[:] = ds_presc[1] if n_steps > 0 else 0.0
 
         # ---------------- body (changes at payload events)
@@ -354,7 +357,6 @@ class Simulator:
         vb = np.empty((3, m))
         f3 = np.empty((3, m))
         length = np.empty(m)
-        tens = np.empty(m)
         tmp = np.empty(m)
         tmp2 = np.empty(m)
         slack = np.empty(m)
@@ -364,14 +366,16 @@ class Simulator:
         th = np.empty(m)
         er = np.empty((3, m))
         tau_hold = np.zeros(m)
-        drive_acc = np.zeros(m)
         ds_max = speed_limit * rw * dt
         limit_speed = False
-        xe = np.empty((2, m))  # [e ; dt ė]
-        ye = np.empty((2, m))
-        coef = np.vstack([ea, ca_dt])
-        e = xe[0]
-        e_dot = xe[1]
+        # per-cable work rows: [e, dt·L̇ (anchor side), ds, tension, drive step from the torque]
+        e, e_dot, tens, drive_acc = work[0], work[1], work[3], work[4]
+        coef_t = np.vstack([ea, ca_dt, -ca_dt])  # · [e, dt L̇, ds] = EA e + c_A ė
+        coef_d = np.vstack([np.ones(m), dten, np.ones(m)])  # · [ds, t, drive] = step w/o friction
+        y3 = np.empty((3, m))
+        rows_t, rows_d = work[0:3], work[2:5]
+        f_t = np.empty((m, 3))  # cable forces, one row per cable
+        g43 = np.empty((4, 3))
 
         # ---------------- records
         rec_t = np.arange(n_samples, dtype=np.float64) * self.control_period
@@ -407,6 +411,7 @@ class Simulator:
         om_flat = om.reshape(-1)
         wn3_x, wn3_y, wn3_z, wn3_xy = wn3[0], wn3[1], wn3[2], wn3[:2]
         er_xy = er[:2]
+        u_t, tens_col = u.T, tens[:, None]
         lens0, lens1 = lens[0], lens[1]
         mul, sub, add, div = np.multiply, np.subtract, np.add, np.divide
         add_reduce, matmul = np.add.reduce, np.matmul
@@ -509,11 +514,10 @@ class Simulator:
             matmul(om, bw1, out=vb)
             mul(vb, u, out=f3)
             add_reduce(f3, axis=0, out=e_dot)
-            sub(e_dot, ds, out=e_dot)
             sub(length, lens0, out=e)
             # ---- unilateral Kelvin–Voigt tension
-            mul(coef, xe, out=ye)
-            add_reduce(ye, axis=0, out=tens)
+            mul(coef_t, rows_t, out=y3)
+            add_reduce(y3, axis=0, out=tens)
             div(tens, lens1, out=tens)
             maximum(tens, 0.0, out=tens)
             greater(e, 0.0, out=slack)
@@ -568,8 +572,9 @@ class Simulator:
                 break
 
             # ---- cable wrench: [Σ bw_i F_iᵀ ; Σ F_iᵀ] in one product
-            mul(u, tens, out=f3)
-            g = (bw1 @ f3.T).tolist()
+            mul(u_t, tens_col, out=f_t)
+            matmul(bw1, f_t, out=g43)
+            g = g43.tolist()
             fx, fy, fz = g[3]
             # moment about P = moment about O − p × F
             mx = g[1][2] - g[2][1] - (py * fz - pz * fy)
@@ -581,9 +586,8 @@ class Simulator:
                 lens += ds
                 ds[:] = ds_presc[n + 2] if n + 2 <= n_steps else 0.0
             else:
-                mul(dten, tens, out=tmp)
-                add(tmp, drive_acc, out=tmp)
-                add(tmp, ds, out=tmp)  # step without friction
+                mul(coef_d, rows_d, out=y3)
+                add_reduce(y3, axis=0, out=tmp)  # step without friction
                 maximum(tmp, -stick, out=tmp2)
                 minimum(tmp2, stick, out=tmp2)
                 sub(tmp, tmp2, out=tmp)
