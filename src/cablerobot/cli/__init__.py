@@ -26,6 +26,7 @@ COMMAND_MODULES = [
     "cablerobot.cli.control",
     "cablerobot.cli.simulate",
     "cablerobot.cli.demo",
+    "cablerobot.cli.statics",
 ]
 
 
