@@ -9,6 +9,7 @@ import click
 #: Modules defining one ``command`` each (a click command named after the study).
 REPRODUCE_MODULES: list[str] = [
     "cablerobot.cli.reproduce_caroca",
+    "cablerobot.cli.reproduce_continuum",
 ]
 
 
