@@ -12,6 +12,7 @@ def run_demo(out: Path) -> Iterator[str]:
 
     yield from write_trajectory_lengths(out / "caroca-lengths")
     yield from _continuum(out / "continuum")
+    yield from _caroca(out / "caroca")
 
 
 def _continuum(out: Path) -> Iterator[str]:
@@ -23,4 +24,20 @@ def _continuum(out: Path) -> Iterator[str]:
         f"continuum study: CC vs Cosserat {m['ikm_fkm']['position_max_mm']:.3g} mm, friction "
         f"moves the tip by up to {m['friction']['trajectory_max_difference_mm']:.0f} mm "
         f"(paper: 0.4 mm, 150 mm) → {out}/report.html, metrics.json"
+    )
+
+
+def _caroca(out: Path) -> Iterator[str]:
+    """The CAROCA study (Picard 2018): ``reproduce caroca`` into ``out``."""
+    from cablerobot.parallel.study import reproduce
+
+    m = reproduce(out)
+    by = {(r["controller"], r["total_mass_kg"]): r for r in m["runs"]}
+    pd, rt = by[("PD", 615.0)], by[("PDFFRT", 615.0)]
+    t1 = m["table1"][-1]
+    yield (
+        f"CAROCA study: at 615 kg PDFFRT cuts PD's RMS z error by "
+        f"{(1 - rt['study_z_rms_mm'] / pd['study_z_rms_mm']) * 100:.0f} % (study's measure; "
+        f"paper 91 %), estimated mass {t1['mean_kg']:.1f} kg (paper 587.0 kg) "
+        f"→ {out}/report.html, metrics.json"
     )
