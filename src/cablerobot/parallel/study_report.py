@@ -184,7 +184,7 @@ def figures(
         ax.set(
             xlabel="time (s)", ylabel="z (mm)", title="PDFFRT, 615 kg: what the encoders cannot see"
         )
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
         ax.grid(alpha=0.3)
         out["kinematic"] = (
             "The z error of PDFFRT at 615 kg against the true pose and with the study's measure, and "
