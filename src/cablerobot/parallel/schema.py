@@ -69,12 +69,12 @@ class ControlSpec(StrictModel):
 
         control:
           period: 0.01                  # s, control period
-          kp: 0.05                      # N m/rad, motor side
-          kd: 0.01                      # N m s/rad
+          kp: 0.10                      # N m/rad, motor side
+          kd: 0.03                      # N m s/rad
           winch_radius: 0.06            # m, the controller's model
           reduction: 40.0
           coulomb_friction: 0.2         # N m, eq. 14
-          viscous_friction: 0.001       # N m s/rad
+          viscous_friction: 0.0012      # N m s/rad
           friction_speed_band: 1.0      # rad/s
           estimator_time_constant: 0.25 # s
 

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from cablerobot.parallel.study import BEYOND_KEY, CONTROLLER_NAMES, DROP_RELEASE, MASSES, PAPER
+from cablerobot.parallel.study import BEYOND_KEY, DROP_RELEASE, MASSES, PAPER
 
 _COLOURS = {"PD": "#d62728", "PDFF": "#ff7f0e", "PDFFRT": "#1f77b4", "PDFF+": "#2ca02c"}
 
@@ -411,11 +411,6 @@ encoder lengths.</p>
 <h2>Set-up</h2><table>{setup_html}</table>
 </body></html>
 """
-
-
-def controller_names() -> tuple[str, ...]:
-    """The study's controller names (re-exported for the CLI)."""
-    return CONTROLLER_NAMES
 
 
 __all__ = ["PAPER", "figures", "render"]
