@@ -24,6 +24,8 @@ COMMAND_MODULES = [
     "cablerobot.cli.parallel",
     "cablerobot.cli.continuum",
     "cablerobot.cli.reproduce",
+    "cablerobot.cli.control",
+    "cablerobot.cli.simulate",
     "cablerobot.cli.demo",
     "cablerobot.cli.statics",
 ]
