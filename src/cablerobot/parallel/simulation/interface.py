@@ -49,6 +49,7 @@ Controller interface (called every ``control_period``, 10 ms by default, zero-or
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
@@ -161,6 +162,6 @@ def as_torques(value: Any, m: int) -> FloatArray:
     tau = np.asarray(value, dtype=np.float64)
     if tau.shape != (m,):
         raise ShapeError(f"Expected the controller's torques to have shape ({m},), got {tau.shape}")
-    if not np.all(np.isfinite(tau)):
+    if not math.isfinite(float(tau @ tau)):
         raise ShapeError(f"The controller returned non-finite torques {tau.tolist()}")
     return tau

@@ -113,8 +113,8 @@ class Dynamometers:
         current = p.current_min + self._ma_per_n * (self.gain * tensions + self.offset)
         if self._noise_ma > 0.0:
             current = current + self._noise_ma * self.rng.standard_normal(current.shape)
-        current = np.clip(current, self._lo, self._hi)
-        current = self._lo + np.round((current - self._lo) / self._lsb) * self._lsb
+        current = np.minimum(np.maximum(current, self._lo), self._hi)
+        current = self._lo + np.rint((current - self._lo) / self._lsb) * self._lsb
         out: FloatArray = (current - p.current_min) / self._ma_per_n
         return out
 

@@ -20,8 +20,9 @@ those which, with the real cable paths (pulleys), hold the platform still at X�
 load with the minimum-norm non-negative tension distribution; the simulation starts there at rest.
 The controllers' ``l_zero`` is their own model length (fixed exit points) at X₀.
 
-The inner loop is written for speed (about 60 000 steps × 8 cables in well under 2 s): small
-preallocated NumPy arrays for the per-cable quantities, plain floats for the 6-DoF body.
+The physics steps between two control instants run in one call of a numba-compiled kernel
+(:mod:`~cablerobot.parallel.simulation.kernel`, plain loops over the cables, about 1 µs per step
+for 8 cables); the control instants (sensors, controller, records, payload events) stay in Python.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import numpy as np
 from scipy.optimize import lsq_linear
 
 from cablerobot.parallel.dynamics import gravity_wrench
+from cablerobot.parallel.simulation import kernel
 from cablerobot.parallel.simulation.interface import (
     Controller,
     Measurements,
@@ -276,40 +278,38 @@ class Simulator:
         # Drive state on the cable side, per physics step: ds = dt (R / r) q̇ (m per step).
         dtau = dt * dt * rw / jd  # Δds per N·m of motor torque
         dten = dt * dt * rw * rw / jd  # Δds per N of tension
-        stick = dt * dt * rw * np.asarray(drives.coulomb_friction) / jd
-        visc = 1.0 / (1.0 + dt * np.asarray(drives.viscous_friction) / jd)
+        stick = dt * dt * rw * np.asarray(drives.coulomb_friction, dtype=np.float64) / jd
+        visc = 1.0 / (1.0 + dt * np.asarray(drives.viscous_friction, dtype=np.float64) / jd)
+        ds_max = speed_limit * rw * dt
 
         cab = plant.cables
-        ea = np.asarray(cab.axial_stiffness, dtype=np.float64)
-        ca_dt = np.asarray(cab.axial_damping, dtype=np.float64) / dt
+        ea = np.ascontiguousarray(cab.axial_stiffness, dtype=np.float64)
+        ca = np.ascontiguousarray(cab.axial_damping, dtype=np.float64)
         routing = np.asarray(cab.routing_length, dtype=np.float64)
 
         a_t = np.ascontiguousarray(plant.exit_points.T)  # (3, m)
-        b1 = np.vstack([plant.anchor_points.T, np.ones((1, m))])  # (4, m): [b_i ; 1]
+        b_p = np.ascontiguousarray(plant.anchor_points.T)  # (3, m)
         pul = plant.pulleys
         use_pulleys = pul is not None and bool(np.any(pul.radius > 0.0))
         rho = np.zeros(m)
-        vertical = True
+        k_t = np.zeros((3, m))
+        k_t[2] = 1.0
         if use_pulleys:
             assert pul is not None
-            rho = np.asarray(pul.radius, dtype=np.float64)
-            k_t = np.ascontiguousarray(pul.axes.T)
-            vertical = bool(np.allclose(pul.axes, [0.0, 0.0, 1.0]))
-        # lens[0] = L0 − ρβ (rest length less the wrapped arc), lens[1] = L0 + routing
-        lens = np.vstack([rest0, rest0 + routing])
-        offset0 = rest0.copy()
-        arc = np.zeros(m)  # ρβ, updated with the pulleys
-        a_eff = a_t.copy()  # exit points the straight spans start from
-        a_eff_xy, a_eff_z, a_t_xy, a_t_z = a_eff[:2], a_eff[2], a_t[:2], a_t[2]
+            rho = np.ascontiguousarray(pul.radius, dtype=np.float64)
+            k_t = np.ascontiguousarray(pul.axes.T, dtype=np.float64)
         n_pul = self.pulley_update_steps
 
-        # ---------------- state
-        work = np.zeros((5, m))
-        px, py, pz = (float(v) for v in x0[:3])
-        qw, qx, qy, qz = _quat_from_rpy(x0[3:])
-        vx = vy = vz = 0.0
-        wx = wy = wz = 0.0
-        q_presc = np.zeros((0, m))
+        # ---------------- state (kernel layout, see cablerobot.parallel.simulation.kernel)
+        state = np.zeros(13)
+        state[:3] = x0[:3]
+        state[3:7] = _quat_from_rpy(x0[3:])
+        lens = np.vstack([rest0, rest0 + routing])  # [L0 − ρβ ; L0 + routing]
+        offset0 = rest0.copy()
+        arc = np.zeros(m)  # ρβ
+        a_eff = a_t.copy()  # exit points the straight spans start from
+        ds = np.zeros(m)  # dt (R / r) q̇
+        ds_presc = np.zeros((1, m))
         if open_loop:
             assert motor_angles is not None
             step_times = np.arange(n_steps + 1, dtype=np.float64) * dt
@@ -321,67 +321,38 @@ class Simulator:
             lens += q_presc[0]
             ds_presc = np.zeros_like(q_presc)
             ds_presc[1:] = np.diff(q_presc, axis=0)
-
-        ds = work[2]  # dt (R / r) q̇, the drives' state (with lens)
-        if open_loop:
-            ds[:] = ds_presc[1] if n_steps > 0 else 0.0
+            if n_steps > 0:
+                ds[:] = ds_presc[1]
 
         # ---------------- body (changes at payload events)
-        events = sorted(
+        event_times = sorted(
             {pl.attach_time for pl in self.payloads if pl.attach_time > 0.0}
             | {pl.release_time for pl in self.payloads if math.isfinite(pl.release_time)}
         )
-        events = [e for e in events if e <= total_time + 1e-12]
+        # an event applies before the forces of the first step at or after its time
+        events = [(math.ceil(e / dt - 1e-9), e) for e in event_times if e <= total_time + 1e-12]
 
-        def body_constants(body: Body) -> tuple[float, ...]:
-            ib = body.inertia
-            ibi = np.linalg.inv(ib)
-            return (
-                body.mass,
-                *(float(v) for v in body.center_of_mass),
-                *(float(v) for v in ib.ravel()),
-                *(float(v) for v in ibi.ravel()),
+        def body_array(body: Body) -> FloatArray:
+            return np.concatenate(
+                [
+                    [body.mass],
+                    body.center_of_mass,
+                    body.inertia.ravel(),
+                    np.linalg.inv(body.inertia).ravel(),
+                ]
             )
 
         body = self.body_at(0.0)
-        (mass, cxp, cyp, czp, i00, i01, i02, i10, i11, i12, i20, i21, i22,
-         j00, j01, j02, j10, j11, j12, j20, j21, j22) = body_constants(body)  # fmt: skip
+        body_arr = body_array(body)
 
-        # ---------------- buffers
-        rp = np.zeros((3, 4))  # [bRp | p]
-        om = np.zeros((3, 4))  # −dt [ω̂ | ṗ − ω × p]: anchor displacement per step, negated
-        bw1 = np.ones((4, m))  # [anchors in Fb ; 1]
-        bw = bw1[:3]
-        wn3 = np.empty((3, m))  # exit point − anchor
-        u = np.empty((3, m))
-        vb = np.empty((3, m))
-        f3 = np.empty((3, m))
-        length = np.empty(m)
-        tmp = np.empty(m)
-        tmp2 = np.empty(m)
-        slack = np.empty(m)
-        hh = np.empty(m)
-        bh = np.empty(m)
-        dd = np.empty(m)
-        th = np.empty(m)
-        er = np.empty((3, m))
+        # ---------------- buffers and records
+        tens = np.zeros(m)
+        wrench = np.zeros(6)
         tau_hold = np.zeros(m)
-        ds_max = speed_limit * rw * dt
+        drive_acc = np.zeros(m)
         limit_speed = False
-        # per-cable work rows: [e, dt·L̇ (anchor side), ds, tension, drive step from the torque]
-        e, e_dot, tens, drive_acc = work[0], work[1], work[3], work[4]
-        coef_t = np.vstack([ea, ca_dt, -ca_dt])  # · [e, dt L̇, ds] = EA e + c_A ė
-        coef_d = np.vstack([np.ones(m), dten, np.ones(m)])  # · [ds, t, drive] = step w/o friction
-        y3 = np.empty((3, m))
-        rows_t, rows_d = work[0:3], work[2:5]
-        f_t = np.empty((m, 3))  # cable forces, one row per cable
-        g43 = np.empty((4, 3))
-
-        # ---------------- records
         rec_t = np.arange(n_samples, dtype=np.float64) * self.control_period
-        rec_pos = np.empty((n_samples, 3))
-        rec_quat = np.empty((n_samples, 4))
-        rec_twist = np.empty((n_samples, 6))
+        rec_state = np.empty((n_samples, 13))
         rec_q = np.empty((n_samples, m))
         rec_qd = np.empty((n_samples, m))
         rec_qm = np.full((n_samples, m), np.nan)
@@ -394,7 +365,7 @@ class Simulator:
         rec_com = np.empty((n_samples, 3))
         telemetry: dict[str, list[Any]] = {}
 
-        q_start = (lens[0] - offset0) / rw  # arc = 0 before the first pulley update
+        q_start = (lens[0] - offset0) / rw
         reset = getattr(controller, "reset", None)
         enc.reset(q_start)
         if callable(reset):
@@ -402,248 +373,91 @@ class Simulator:
 
         gz = -9.81
         ev_i = 0
-        next_event = events[0] if events else math.inf
         report_every = max(1, n_samples // 100)
-        inv_rw = 1.0 / rw
-        inv_rw_dt = 1.0 / (rw * dt)
 
-        rp_flat = rp.reshape(-1)
-        om_flat = om.reshape(-1)
-        wn3_x, wn3_y, wn3_z, wn3_xy = wn3[0], wn3[1], wn3[2], wn3[:2]
-        er_xy = er[:2]
-        u_t, tens_col = u.T, tens[:, None]
-        lens0, lens1 = lens[0], lens[1]
-        mul, sub, add, div = np.multiply, np.subtract, np.add, np.divide
-        add_reduce, matmul = np.add.reduce, np.matmul
-        hypot, arctan2, arccos, sqrt, sin, cos = (
-            np.hypot,
-            np.arctan2,
-            np.arccos,
-            np.sqrt,
-            np.sin,
-            np.cos,
-        )
-        maximum, minimum, greater = np.maximum, np.minimum, np.greater
-
-        for n in range(n_steps + 1):
-            if n * dt >= next_event - 1e-12:
-                # payload event: conserve the spatial momentum of platform + picked payload
-                old = body
-                body = self.body_at(next_event)
-                if body.mass > old.mass:
-                    vx, vy, vz, wx, wy, wz = self._momentum_transfer(
-                        old, body, (qw, qx, qy, qz), (vx, vy, vz, wx, wy, wz)
-                    )
-                (mass, cxp, cyp, czp, i00, i01, i02, i10, i11, i12, i20, i21, i22,
-                 j00, j01, j02, j10, j11, j12, j20, j21, j22) = body_constants(body)  # fmt: skip
-                ev_i += 1
-                next_event = events[ev_i] if ev_i < len(events) else math.inf
-
-            # ---- rotation matrix from the quaternion; anchors in Fb: bw = [bRp | p] [b ; 1]
-            r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-            r01 = 2.0 * (qx * qy - qw * qz)
-            r02 = 2.0 * (qx * qz + qw * qy)
-            r10 = 2.0 * (qx * qy + qw * qz)
-            r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
-            r12 = 2.0 * (qy * qz - qw * qx)
-            r20 = 2.0 * (qx * qz - qw * qy)
-            r21 = 2.0 * (qy * qz + qw * qx)
-            r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-            rp_flat[:] = (r00, r01, r02, px, r10, r11, r12, py, r20, r21, r22, pz)
-            matmul(rp, b1, out=bw)
-
-            # ---- swivel pulleys: real exit points T and wrapped arcs, every pulley update
-            if use_pulleys and n % n_pul == 0:
-                sub(a_t, bw, out=wn3)
-                if vertical:
-                    hypot(wn3_x, wn3_y, out=hh)
-                    div(wn3_xy, hh, out=er_xy)  # −e_r
-                    vz_ = wn3_z  # −(B − A)·k
-                else:
-                    mul(k_t, wn3, out=f3)
-                    add_reduce(f3, axis=0, out=tmp2)  # −(B − A)·k
-                    mul(k_t, tmp2, out=f3)
-                    sub(wn3, f3, out=er)
-                    mul(er, er, out=f3)
-                    add_reduce(f3, axis=0, out=hh)
-                    sqrt(hh, out=hh)
-                    div(er, hh, out=er)  # −e_r
-                    vz_ = tmp2
-                sub(hh, rho, out=bh)
-                hypot(bh, vz_, out=dd)
-                arctan2(vz_, bh, out=th)
-                div(rho, dd, out=tmp)
-                arccos(tmp, out=tmp)
-                sub(tmp, th, out=th)  # θ_T
-                # T = A + ρ (1 + cos θ) e_r + ρ sin θ k
-                cos(th, out=tmp)
-                add(tmp, 1.0, out=tmp)
-                mul(tmp, rho, out=tmp)
-                sin(th, out=tmp2)
-                mul(tmp2, rho, out=tmp2)
-                if vertical:
-                    mul(er_xy, tmp, out=a_eff_xy)
-                    sub(a_t_xy, a_eff_xy, out=a_eff_xy)
-                    add(a_t_z, tmp2, out=a_eff_z)
-                else:
-                    mul(er, tmp, out=f3)
-                    sub(a_t, f3, out=a_eff)
-                    mul(k_t, tmp2, out=f3)
-                    add(a_eff, f3, out=a_eff)
-                # wrapped arc ρ β = ρ (π − θ); lens0 holds L0 − arc
-                sub(np.pi, th, out=tmp)
-                mul(tmp, rho, out=tmp)
-                sub(arc, tmp, out=tmp2)
-                add(lens0, tmp2, out=lens0)
-                arc[:] = tmp
-
-            # ---- straight span from the (real) exit point: length and unit vector u
-            sub(a_eff, bw, out=wn3)
-            mul(wn3, wn3, out=f3)
-            add_reduce(f3, axis=0, out=length)
-            sqrt(length, out=length)
-            div(wn3, length, out=u)
-
-            # ---- elongation and its change over a step: dt ė = −dt u · v_B − ds
-            dwx, dwy, dwz = dt * wx, dt * wy, dt * wz
-            om_flat[:] = (
-                0.0, dwz, -dwy, dt * (wy * pz - wz * py) - dt * vx,
-                -dwz, 0.0, dwx, dt * (wz * px - wx * pz) - dt * vy,
-                dwy, -dwx, 0.0, dt * (wx * py - wy * px) - dt * vz,
+        def step_to(n_from: int, n_to: int) -> None:
+            kernel.advance(
+                n_from, n_to, n_pul, use_pulleys, state, body_arr, b_p, a_t, k_t, rho, a_eff,
+                arc, lens, ds, ea, ca, dt, gz, dten, drive_acc, stick, visc, ds_max, limit_speed,
+                open_loop, ds_presc, tens, wrench,
             )  # fmt: skip
-            matmul(om, bw1, out=vb)
-            mul(vb, u, out=f3)
-            add_reduce(f3, axis=0, out=e_dot)
-            sub(length, lens0, out=e)
-            # ---- unilateral Kelvin–Voigt tension
-            mul(coef_t, rows_t, out=y3)
-            add_reduce(y3, axis=0, out=tens)
-            div(tens, lens1, out=tens)
-            maximum(tens, 0.0, out=tens)
-            greater(e, 0.0, out=slack)
-            mul(tens, slack, out=tens)
 
-            # ---- control instant: record, read the sensors, call the controller
-            if n % n_ctrl == 0:
-                k = n // n_ctrl
-                t_now = k * self.control_period
-                rec_pos[k] = px, py, pz
-                rec_quat[k] = qw, qx, qy, qz
-                rec_twist[k] = vx, vy, vz, wx, wy, wz
-                q_true = rec_q[k]
-                sub(lens0, offset0, out=q_true)
-                q_true += arc
-                q_true *= inv_rw
-                mul(ds, inv_rw_dt, out=rec_qd[k])
-                rec_t_true[k] = tens
-                rec_mass[k] = mass
-                rec_com[k] = cxp, cyp, czp
-                if not open_loop:
-                    assert controller is not None
-                    q_meas, qd_meas = enc.read(q_true)
-                    t_meas = dyn.read(tens)
-                    rec_qm[k], rec_qdm[k], rec_t_meas[k] = q_meas, qd_meas, t_meas
-                    for arr in (q_meas, qd_meas, t_meas):
-                        arr.setflags(write=False)
-                    cmd = as_torques(
-                        controller(float(t_now), Measurements(q_meas, qd_meas, t_meas)), m
+        for k in range(n_samples):
+            n = k * n_ctrl
+            # ---- payload events due now
+            while ev_i < len(events) and events[ev_i][0] <= n:
+                old = body
+                body = self.body_at(events[ev_i][1])
+                if body.mass > old.mass:
+                    state[7:13] = self._momentum_transfer(
+                        old, body, tuple(state[3:7]), tuple(state[7:13])
                     )
-                    rec_cmd[k] = cmd
-                    minimum(maximum(cmd, -peak), peak, out=tau_hold)
-                    qd_true = rec_qd[k]
-                    over = (np.abs(qd_true) >= speed_limit) & (tau_hold * qd_true > 0.0)
-                    if over.any():
-                        tau_hold[over] = 0.0
-                    rec_tau[k] = tau_hold
-                    # the speed clamp is needed only if a motor could reach the limit this period
-                    reach = (
-                        np.abs(qd_true)
-                        + self.control_period * (np.abs(tau_hold) + 2.0 * rw * tens) / jd
-                    )
-                    limit_speed = bool(np.any(reach >= speed_limit))
-                    mul(dtau, tau_hold, out=drive_acc)
-                    tel = getattr(controller, "telemetry", None)
-                    if tel:
-                        for key, value in tel.items():
-                            telemetry.setdefault(key, [None] * n_samples)[k] = np.array(value)
-                if progress is not None and (k % report_every == 0 or k == n_samples - 1):
-                    progress(k + 1, n_samples)
-            if n == n_steps:
-                break
-
-            # ---- cable wrench: [Σ bw_i F_iᵀ ; Σ F_iᵀ] in one product
-            mul(u_t, tens_col, out=f_t)
-            matmul(bw1, f_t, out=g43)
-            g = g43.tolist()
-            fx, fy, fz = g[3]
-            # moment about P = moment about O − p × F
-            mx = g[1][2] - g[2][1] - (py * fz - pz * fy)
-            my = g[2][0] - g[0][2] - (pz * fx - px * fz)
-            mz = g[0][1] - g[1][0] - (px * fy - py * fx)
-
-            # ---- drives (cable side), implicit Coulomb + viscous friction
-            if open_loop:
-                lens += ds
-                ds[:] = ds_presc[n + 2] if n + 2 <= n_steps else 0.0
-            else:
-                mul(coef_d, rows_d, out=y3)
-                add_reduce(y3, axis=0, out=tmp)  # step without friction
-                maximum(tmp, -stick, out=tmp2)
-                minimum(tmp2, stick, out=tmp2)
-                sub(tmp, tmp2, out=tmp)
-                mul(tmp, visc, out=ds)
-                if limit_speed:
-                    maximum(ds, -ds_max, out=ds)
-                    minimum(ds, ds_max, out=ds)
-                lens += ds
-
-            # ---- platform: Newton–Euler about the composite centre of mass
-            cx = r00 * cxp + r01 * cyp + r02 * czp
-            cy = r10 * cxp + r11 * cyp + r12 * czp
-            cz = r20 * cxp + r21 * cyp + r22 * czp
-            mgx = mx - (cy * fz - cz * fy)
-            mgy = my - (cz * fx - cx * fz)
-            mgz = mz - (cx * fy - cy * fx)
-            wbx = r00 * wx + r10 * wy + r20 * wz
-            wby = r01 * wx + r11 * wy + r21 * wz
-            wbz = r02 * wx + r12 * wy + r22 * wz
-            hbx = i00 * wbx + i01 * wby + i02 * wbz
-            hby = i10 * wbx + i11 * wby + i12 * wbz
-            hbz = i20 * wbx + i21 * wby + i22 * wbz
-            tbx = r00 * mgx + r10 * mgy + r20 * mgz - (wby * hbz - wbz * hby)
-            tby = r01 * mgx + r11 * mgy + r21 * mgz - (wbz * hbx - wbx * hbz)
-            tbz = r02 * mgx + r12 * mgy + r22 * mgz - (wbx * hby - wby * hbx)
-            abx = j00 * tbx + j01 * tby + j02 * tbz
-            aby = j10 * tbx + j11 * tby + j12 * tbz
-            abz = j20 * tbx + j21 * tby + j22 * tbz
-            ax_ = r00 * abx + r01 * aby + r02 * abz
-            ay_ = r10 * abx + r11 * aby + r12 * abz
-            az_ = r20 * abx + r21 * aby + r22 * abz
-            wcx = wy * cz - wz * cy
-            wcy = wz * cx - wx * cz
-            wcz = wx * cy - wy * cx
-            vx += dt * (fx / mass - (ay_ * cz - az_ * cy) - (wy * wcz - wz * wcy))
-            vy += dt * (fy / mass - (az_ * cx - ax_ * cz) - (wz * wcx - wx * wcz))
-            vz += dt * (fz / mass + gz - (ax_ * cy - ay_ * cx) - (wx * wcy - wy * wcx))
-            wx += dt * ax_
-            wy += dt * ay_
-            wz += dt * az_
-            px += dt * vx
-            py += dt * vy
-            pz += dt * vz
-            wn = math.sqrt(wx * wx + wy * wy + wz * wz)
-            if wn > 0.0:
-                half = 0.5 * wn * dt
-                sc = math.sin(half) / wn
-                dw, dx, dy, dz = math.cos(half), sc * wx, sc * wy, sc * wz
-                qw, qx, qy, qz = (
-                    dw * qw - dx * qx - dy * qy - dz * qz,
-                    dw * qx + dx * qw + dy * qz - dz * qy,
-                    dw * qy - dx * qz + dy * qw + dz * qx,
-                    dw * qz + dx * qy - dy * qx + dz * qw,
+                body_arr = body_array(body)
+                ev_i += 1
+            # ---- tensions at this instant (the pulley update is idempotent)
+            if use_pulleys and n % n_pul == 0:
+                kernel.update_pulleys(state, b_p, a_t, k_t, rho, a_eff, arc, lens)
+            kernel.cable_forces(state, b_p, a_eff, lens, ds, ea, ca, dt, tens, wrench)
+            # ---- record, read the sensors, call the controller
+            t_now = k * self.control_period
+            rec_state[k] = state
+            q_true = rec_q[k]
+            np.subtract(lens[0], offset0, out=q_true)
+            q_true += arc
+            q_true /= rw
+            np.divide(ds, rw * dt, out=rec_qd[k])
+            rec_t_true[k] = tens
+            rec_mass[k] = body.mass
+            rec_com[k] = body.center_of_mass
+            if not open_loop:
+                assert controller is not None
+                q_meas, qd_meas = enc.read(q_true)
+                t_meas = dyn.read(tens)
+                rec_qm[k], rec_qdm[k], rec_t_meas[k] = q_meas, qd_meas, t_meas
+                for arr in (q_meas, qd_meas, t_meas):
+                    arr.setflags(write=False)
+                cmd = as_torques(controller(float(t_now), Measurements(q_meas, qd_meas, t_meas)), m)
+                rec_cmd[k] = cmd
+                np.minimum(np.maximum(cmd, -peak), peak, out=tau_hold)
+                qd_true = rec_qd[k]
+                over = (np.abs(qd_true) >= speed_limit) & (tau_hold * qd_true > 0.0)
+                if over.any():
+                    tau_hold[over] = 0.0
+                rec_tau[k] = tau_hold
+                np.multiply(dtau, tau_hold, out=drive_acc)
+                # the speed clamp is needed only if a motor could reach the limit this period
+                reach = (
+                    np.abs(qd_true)
+                    + self.control_period * (np.abs(tau_hold) + 2.0 * rw * tens) / jd
                 )
-                qn = 1.0 / math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
-                qw, qx, qy, qz = qw * qn, qx * qn, qy * qn, qz * qn
+                limit_speed = bool((reach >= speed_limit).any())
+                tel = getattr(controller, "telemetry", None)
+                if tel:
+                    for key, value in tel.items():
+                        telemetry.setdefault(key, [None] * n_samples)[k] = np.array(value)
+            if progress is not None and (k % report_every == 0 or k == n_samples - 1):
+                progress(k + 1, n_samples)
+            if k == n_samples - 1:
+                break
+            # ---- physics up to the next control instant, stopping at payload events
+            n_end = n + n_ctrl
+            while ev_i < len(events) and events[ev_i][0] < n_end:
+                n_ev = events[ev_i][0]
+                step_to(n, n_ev)
+                n = n_ev
+                old = body
+                body = self.body_at(events[ev_i][1])
+                if body.mass > old.mass:
+                    state[7:13] = self._momentum_transfer(
+                        old, body, tuple(state[3:7]), tuple(state[7:13])
+                    )
+                body_arr = body_array(body)
+                ev_i += 1
+            step_to(n, n_end)
+
+        rec_pos = rec_state[:, :3]
+        rec_quat = rec_state[:, 3:7]
+        rec_twist = rec_state[:, 7:13]
 
         # ---------------- assemble the result
         rots = _quat_to_matrix(rec_quat)

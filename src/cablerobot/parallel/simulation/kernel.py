@@ -1,0 +1,252 @@
+"""The simulator's physics step, compiled with numba (plain loops over the cables).
+
+One physics step of length ``dt`` from the state at step n:
+
+1. every ``n_pul`` steps, the swivel pulleys' geometry: for each cable the pulley plane through the
+   swivel axis k and the anchor, the tangent angle ``θ_T = acos(ρ/d) + atan2(v, h − ρ)``, the real
+   exit point ``T = A + ρ (1 + cos θ_T) e_r + ρ sin θ_T k`` and the wrapped arc ``ρ (π − θ_T)``
+   (:mod:`~cablerobot.parallel.simulation.cables`); the straight span then starts from the held T;
+2. cable forces: anchors ``B = p + bRp b``, span ``T − B``, unit vector u, elongation
+   ``e = ρβ + ‖T − B‖ − L0`` and its rate ``ė = −u · v_B − (R/r) q̇``, tension
+   ``t = max(0, (EA e + c_A ė) / (L0 + routing))`` if ``e > 0`` else 0; wrench about P;
+3. drives, cable side (``s = (R/r) q``, ``ds = dt ṡ``): the step without friction
+   ``ds* = ds + dt² (R/r)/J_d ((R/r) t + τ)``, then implicit Coulomb and viscous friction
+   ``ds = (ds* − clip(ds*, ±dt² (R/r) F_c / J_d)) / (1 + dt F_v / J_d)``, the speed limit, and the
+   rest length ``L0 += ds``;
+4. platform, semi-implicit Euler on the Newton–Euler equations about the composite centre of mass
+   (body-frame inertia), the quaternion advanced by the exact exponential of ω dt.
+
+State arrays (modified in place): ``state (13,)`` = ``[p (3), quaternion w x y z (4), ṗ (3),
+ω (3)]`` in Fb; ``lens (2, m)`` = ``[L0 − ρβ ; L0 + routing]``; ``ds (m,)``; ``arc (m,)`` = ρβ;
+``a_eff (3, m)`` the exit points the straight spans start from. ``body (22,)`` = ``[mass,
+s_G (3), I_G (9, row-major), I_G⁻¹ (9)]`` in Fp. ``tens (m,)`` receives the tensions at the state
+the step started from.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+import numpy as np
+
+__all__ = ["advance", "cable_forces", "update_pulleys"]
+
+_jit: Any = numba.njit(cache=True, fastmath=False, error_model="numpy")
+
+
+def _update_pulleys(state, b_p, a_t, k_t, rho, a_eff, arc, lens):  # type: ignore[no-untyped-def]
+    """Step 1: real exit points ``a_eff`` and arcs ``arc`` for the current pose; ``lens[0]`` keeps
+    ``L0 − ρβ``."""
+    qw, qx, qy, qz = state[3], state[4], state[5], state[6]
+    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+    r01 = 2.0 * (qx * qy - qw * qz)
+    r02 = 2.0 * (qx * qz + qw * qy)
+    r10 = 2.0 * (qx * qy + qw * qz)
+    r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+    r12 = 2.0 * (qy * qz - qw * qx)
+    r20 = 2.0 * (qx * qz - qw * qy)
+    r21 = 2.0 * (qy * qz + qw * qx)
+    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+    for i in range(b_p.shape[1]):
+        bx, by, bz = b_p[0, i], b_p[1, i], b_p[2, i]
+        # A − B
+        wx = a_t[0, i] - (state[0] + r00 * bx + r01 * by + r02 * bz)
+        wy = a_t[1, i] - (state[1] + r10 * bx + r11 * by + r12 * bz)
+        wz = a_t[2, i] - (state[2] + r20 * bx + r21 * by + r22 * bz)
+        kx, ky, kz = k_t[0, i], k_t[1, i], k_t[2, i]
+        vz = wx * kx + wy * ky + wz * kz  # −(B − A)·k
+        ex, ey, ez = wx - vz * kx, wy - vz * ky, wz - vz * kz  # −e_r (unnormalised)
+        h = math.sqrt(ex * ex + ey * ey + ez * ez)
+        ex, ey, ez = ex / h, ey / h, ez / h
+        r = rho[i]
+        bh = h - r
+        d = math.hypot(bh, vz)
+        th = math.acos(r / d) - math.atan2(vz, bh)
+        c1 = r * (1.0 + math.cos(th))
+        s1 = r * math.sin(th)
+        a_eff[0, i] = a_t[0, i] - c1 * ex + s1 * kx
+        a_eff[1, i] = a_t[1, i] - c1 * ey + s1 * ky
+        a_eff[2, i] = a_t[2, i] - c1 * ez + s1 * kz
+        new_arc = r * (math.pi - th)
+        lens[0, i] += arc[i] - new_arc
+        arc[i] = new_arc
+
+
+def _cable_forces(state, b_p, a_eff, lens, ds, ea, ca, dt, tens, wrench):  # type: ignore[no-untyped-def]
+    """Step 2: tensions ``tens (m,)`` and their wrench ``[F ; M_P]`` (6,) at the current state."""
+    px, py, pz = state[0], state[1], state[2]
+    qw, qx, qy, qz = state[3], state[4], state[5], state[6]
+    vx, vy, vz = state[7], state[8], state[9]
+    wx, wy, wz = state[10], state[11], state[12]
+    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+    r01 = 2.0 * (qx * qy - qw * qz)
+    r02 = 2.0 * (qx * qz + qw * qy)
+    r10 = 2.0 * (qx * qy + qw * qz)
+    r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+    r12 = 2.0 * (qy * qz - qw * qx)
+    r20 = 2.0 * (qx * qz - qw * qy)
+    r21 = 2.0 * (qy * qz + qw * qx)
+    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+    fx = fy = fz = mx = my = mz = 0.0
+    inv_dt = 1.0 / dt
+    for i in range(b_p.shape[1]):
+        bx, by, bz = b_p[0, i], b_p[1, i], b_p[2, i]
+        rx = r00 * bx + r01 * by + r02 * bz
+        ry = r10 * bx + r11 * by + r12 * bz
+        rz = r20 * bx + r21 * by + r22 * bz
+        lx = a_eff[0, i] - px - rx
+        ly = a_eff[1, i] - py - ry
+        lz = a_eff[2, i] - pz - rz
+        length = math.sqrt(lx * lx + ly * ly + lz * lz)
+        ux, uy, uz = lx / length, ly / length, lz / length
+        # velocity of the anchor, and the elongation rate
+        bvx = vx + wy * rz - wz * ry
+        bvy = vy + wz * rx - wx * rz
+        bvz = vz + wx * ry - wy * rx
+        e = length - lens[0, i]
+        e_dot = -(ux * bvx + uy * bvy + uz * bvz) - ds[i] * inv_dt
+        t = (ea[i] * e + ca[i] * e_dot) / lens[1, i]
+        if e <= 0.0 or t < 0.0:
+            t = 0.0
+        tens[i] = t
+        fix, fiy, fiz = t * ux, t * uy, t * uz
+        fx += fix
+        fy += fiy
+        fz += fiz
+        mx += ry * fiz - rz * fiy
+        my += rz * fix - rx * fiz
+        mz += rx * fiy - ry * fix
+    wrench[0], wrench[1], wrench[2] = fx, fy, fz
+    wrench[3], wrench[4], wrench[5] = mx, my, mz
+
+
+def _advance(  # type: ignore[no-untyped-def]
+    n_from, n_to, n_pul, use_pulleys, state, body, b_p, a_t, k_t, rho, a_eff, arc, lens, ds,
+    ea, ca, dt, gz, dten, drive_acc, stick, visc, ds_max, limit_speed, open_loop, ds_presc,
+    tens, wrench,
+):  # fmt: skip
+    """Steps 1–4 for the steps ``n_from ≤ n < n_to``."""
+    m = b_p.shape[1]
+    mass = body[0]
+    cxp, cyp, czp = body[1], body[2], body[3]
+    i00, i01, i02, i10, i11, i12, i20, i21, i22 = (
+        body[4], body[5], body[6], body[7], body[8], body[9], body[10], body[11], body[12]
+    )  # fmt: skip
+    j00, j01, j02, j10, j11, j12, j20, j21, j22 = (
+        body[13], body[14], body[15], body[16], body[17], body[18], body[19], body[20], body[21]
+    )  # fmt: skip
+    n_last = ds_presc.shape[0] - 1
+    for n in range(n_from, n_to):
+        if use_pulleys and n % n_pul == 0:
+            update_pulleys(state, b_p, a_t, k_t, rho, a_eff, arc, lens)
+        cable_forces(state, b_p, a_eff, lens, ds, ea, ca, dt, tens, wrench)
+        fx, fy, fz, mx, my, mz = wrench[0], wrench[1], wrench[2], wrench[3], wrench[4], wrench[5]
+
+        # drives
+        if open_loop:
+            for i in range(m):
+                lens[0, i] += ds[i]
+                lens[1, i] += ds[i]
+                ds[i] = ds_presc[n + 2, i] if n + 2 <= n_last else 0.0
+        else:
+            for i in range(m):
+                free = ds[i] + dten[i] * tens[i] + drive_acc[i]
+                st = stick[i]
+                held = min(max(free, -st), st)
+                new = (free - held) * visc[i]
+                if limit_speed:
+                    new = min(max(new, -ds_max), ds_max)
+                ds[i] = new
+                lens[0, i] += new
+                lens[1, i] += new
+
+        # platform: Newton–Euler about the composite centre of mass
+        px, py, pz = state[0], state[1], state[2]
+        qw, qx, qy, qz = state[3], state[4], state[5], state[6]
+        vx, vy, vz = state[7], state[8], state[9]
+        wx, wy, wz = state[10], state[11], state[12]
+        r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+        r01 = 2.0 * (qx * qy - qw * qz)
+        r02 = 2.0 * (qx * qz + qw * qy)
+        r10 = 2.0 * (qx * qy + qw * qz)
+        r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+        r12 = 2.0 * (qy * qz - qw * qx)
+        r20 = 2.0 * (qx * qz - qw * qy)
+        r21 = 2.0 * (qy * qz + qw * qx)
+        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+        cx = r00 * cxp + r01 * cyp + r02 * czp
+        cy = r10 * cxp + r11 * cyp + r12 * czp
+        cz = r20 * cxp + r21 * cyp + r22 * czp
+        mgx = mx - (cy * fz - cz * fy)
+        mgy = my - (cz * fx - cx * fz)
+        mgz = mz - (cx * fy - cy * fx)
+        wbx = r00 * wx + r10 * wy + r20 * wz
+        wby = r01 * wx + r11 * wy + r21 * wz
+        wbz = r02 * wx + r12 * wy + r22 * wz
+        hbx = i00 * wbx + i01 * wby + i02 * wbz
+        hby = i10 * wbx + i11 * wby + i12 * wbz
+        hbz = i20 * wbx + i21 * wby + i22 * wbz
+        tbx = r00 * mgx + r10 * mgy + r20 * mgz - (wby * hbz - wbz * hby)
+        tby = r01 * mgx + r11 * mgy + r21 * mgz - (wbz * hbx - wbx * hbz)
+        tbz = r02 * mgx + r12 * mgy + r22 * mgz - (wbx * hby - wby * hbx)
+        abx = j00 * tbx + j01 * tby + j02 * tbz
+        aby = j10 * tbx + j11 * tby + j12 * tbz
+        abz = j20 * tbx + j21 * tby + j22 * tbz
+        ax = r00 * abx + r01 * aby + r02 * abz
+        ay = r10 * abx + r11 * aby + r12 * abz
+        az = r20 * abx + r21 * aby + r22 * abz
+        wcx = wy * cz - wz * cy
+        wcy = wz * cx - wx * cz
+        wcz = wx * cy - wy * cx
+        vx += dt * (fx / mass - (ay * cz - az * cy) - (wy * wcz - wz * wcy))
+        vy += dt * (fy / mass - (az * cx - ax * cz) - (wz * wcx - wx * wcz))
+        vz += dt * (fz / mass + gz - (ax * cy - ay * cx) - (wx * wcy - wy * wcx))
+        wx += dt * ax
+        wy += dt * ay
+        wz += dt * az
+        px += dt * vx
+        py += dt * vy
+        pz += dt * vz
+        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if wn > 0.0:
+            half = 0.5 * wn * dt
+            sc = math.sin(half) / wn
+            dw, dx, dy, dz = math.cos(half), sc * wx, sc * wy, sc * wz
+            nw = dw * qw - dx * qx - dy * qy - dz * qz
+            nx = dw * qx + dx * qw + dy * qz - dz * qy
+            ny = dw * qy - dx * qz + dy * qw + dz * qx
+            nz = dw * qz + dx * qy - dy * qx + dz * qw
+            qn = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
+            qw, qx, qy, qz = nw * qn, nx * qn, ny * qn, nz * qn
+        state[0], state[1], state[2] = px, py, pz
+        state[3], state[4], state[5], state[6] = qw, qx, qy, qz
+        state[7], state[8], state[9] = vx, vy, vz
+        state[10], state[11], state[12] = wx, wy, wz
+
+
+#: Compiled kernels (numba, cached on disk beside this module after the first call); `_advance`
+#: calls the compiled helpers by these names, resolved when it is compiled.
+update_pulleys: Any = _jit(_update_pulleys)
+cable_forces: Any = _jit(_cable_forces)
+advance: Any = _jit(_advance)
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) the kernels on a tiny problem."""
+    m = 1
+    state = np.zeros(13)
+    state[2], state[3] = -1.0, 1.0
+    body = np.zeros(22)
+    body[0] = 1.0
+    body[4] = body[8] = body[12] = body[13] = body[17] = body[21] = 1.0
+    pts = np.zeros((3, m))
+    k = np.zeros((3, m))
+    k[2] = 1.0
+    ones = np.ones(m)
+    advance(
+        0, 1, 1, True, state, body, pts, pts + 0.5, k, 0.1 * ones, pts.copy(), np.zeros(m),
+        np.ones((2, m)), np.zeros(m), ones, ones, 1e-3, -9.81, ones, np.zeros(m), ones, ones,
+        1.0, False, False, np.zeros((1, m)), np.zeros(m), np.zeros(6),
+    )  # fmt: skip
