@@ -65,3 +65,20 @@ def test_independent_integrator_agrees_within_a_fraction_of_a_millimetre(caroca,
     assert cmp.max_orientation_difference < 1e-6
     # the differences are not zero: the schemes are different
     assert cmp.max_position_difference > 1e-7
+
+
+def test_offset_centre_of_mass_and_rotations_agree(caroca):
+    """Centre of mass off P, a full inertia tensor and the rotation test path (15° about x, y, z,
+    then 10° about all three): the Coriolis and gyroscopic terms and the centre-of-mass offset of
+    the kernel match MuJoCo's rigid-body dynamics step for step."""
+    from dataclasses import replace
+
+    inertia = np.array([[99.1, 4.0, -2.0], [4.0, 120.0, 3.0], [-2.0, 3.0, 137.3]])
+    platform = replace(
+        caroca.platform, center_of_mass=np.array([0.05, -0.03, -0.2]), inertia=inertia
+    )
+    robot = replace(caroca, platform=platform)
+    cmp = compare_open_loop(robot, load_trajectory("caroca-rotation"), integrator="Euler")
+    assert np.ptp(cmp.pose_mujoco[:, 3:], axis=0).min() > 0.2  # it does turn about each axis
+    assert cmp.max_position_difference < 1e-9
+    assert cmp.max_orientation_difference < 1e-9
