@@ -32,10 +32,8 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import lsq_linear
 
 from cablerobot.parallel.dynamics import gravity_wrench
-from cablerobot.parallel.simulation import kernel
 from cablerobot.parallel.simulation.interface import (
     Controller,
     Measurements,
@@ -69,6 +67,8 @@ def homing_tensions(wrench_matrix: FloatArray, wrench: FloatArray) -> FloatArray
     t = np.asarray(np.linalg.lstsq(wrench_matrix, -wrench, rcond=None)[0], dtype=np.float64)
     if np.all(t >= 0.0):
         return t
+    from scipy.optimize import lsq_linear
+
     m = wrench_matrix.shape[1]
     reg = 1e-3
     a = np.vstack([wrench_matrix, reg * np.eye(m)])
@@ -241,6 +241,7 @@ class Simulator:
         -------
         SimulationResult
         """
+        from cablerobot.parallel.simulation import kernel  # numba: imported when first needed
         from cablerobot.parallel.simulation.pd import MotorPD
 
         plant = self.plant
