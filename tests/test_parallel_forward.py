@@ -76,5 +76,5 @@ def test_non_convergence_raises(caroca):
 def test_bad_lengths(caroca):
     with pytest.raises(InconsistentLengthsError, match="finite and positive"):
         caroca.forward_geometry([1, 2, 3, 4, 5, 6, 7, np.nan])
-    with pytest.raises(ShapeError, match=r"shape \(\.\.\., 8\)"):
+    with pytest.raises(ShapeError, match=r"shape \(8,\), got \(3,\)"):
         caroca.forward_geometry([1, 2, 3])

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.linalg.lapack import dposv as _lapack_posv
 
 from cablerobot.errors import ConvergenceError, InconsistentLengthsError, ShapeError
+from cablerobot.linalg import solve_spd
 from cablerobot.parallel.geometry import _check_points
 from cablerobot.spatial import FloatArray, as_float_array
 
@@ -46,14 +46,9 @@ class ForwardGeometryResult:
 
 #: Column permutations giving ``v[:, P1] = (v1, v2, v0)`` and ``v[:, P2] = (v2, v0, v1)``, so that
 #: ``q × u = q[:, P1] u[:, P2] − q[:, P2] u[:, P1]``.
+_DIAGONAL = (np.arange(6), np.arange(6))
 _P1 = [1, 2, 0]
 _P2 = [2, 0, 1]
-
-
-def _posv(matrix: FloatArray, rhs: FloatArray) -> tuple[FloatArray, int]:
-    """Solve a small symmetric positive definite system with LAPACK's dposv (no checks)."""
-    _, solution, info = _lapack_posv(matrix, rhs)
-    return solution, int(info)
 
 
 class _Kernel:
@@ -183,53 +178,58 @@ class ForwardGeometrySolver:
             No convergence within ``max_iterations``.
         """
         m = self.exit_points.shape[0]
-        target = as_float_array(lengths, "lengths", (m,))
-        if target.ndim != 1:
+        target = np.asarray(lengths, dtype=np.float64)
+        if target.shape != (m,):
             raise ShapeError(f"Expected `lengths` to have shape ({m},), got {target.shape}")
-        if not np.all(np.isfinite(target)) or np.any(target <= 0.0):
+        if not (target.min() > 0.0 and target.max() < math.inf):  # also False for NaN
             raise InconsistentLengthsError(
                 f"cable lengths must be finite and positive, got {target.tolist()}",
                 residual=math.inf,
                 iterations=0,
             )
         x = self.warm_start.copy() if guess is None else as_float_array(guess, "guess", (6,)).copy()
+        if x.shape != (6,):
+            raise ShapeError(f"Expected `guess` to have shape (6,), got {x.shape}")
         kernel = self._kernel
         r, cache = kernel.residual(x, target)
         jac = kernel.jacobian(cache)
         cost = float(r @ r)
-        damping = 1e-6
+        # Gauss-Newton steps while they lower the cost (the warm-started case: 2 iterations);
+        # Levenberg-Marquardt damping of the diagonal as soon as one does not.
+        damping = 0.0
         iterations = 0
         converged = False
         while iterations < self.max_iterations:
             iterations += 1
             hess = jac.T @ jac
             grad = jac.T @ r
-            hess.flat[::7] *= 1.0 + damping
-            step, info = _posv(hess, grad)
-            if info != 0:  # not positive definite: a singular pose; fall back to least squares
+            if damping > 0.0:
+                hess[_DIAGONAL] *= 1.0 + damping
+            step = solve_spd(hess, grad)
+            if step is None:  # not positive definite: a singular pose; fall back to least squares
                 step = np.asarray(np.linalg.lstsq(hess, grad, rcond=None)[0], dtype=np.float64)
-            step = -step
-            x_new = x + step
+            x_new = x - step
             r_new, cache_new = kernel.residual(x_new, target)
             cost_new = float(r_new @ r_new)
-            small = float(np.max(np.abs(step))) < self.step_tolerance
+            small = float(np.abs(step).max()) < self.step_tolerance
             if cost_new <= cost:
                 # A relative decrease this small means a stationary point of a large residual
                 # (inconsistent lengths), where Gauss-Newton converges only linearly.
                 stationary = cost - cost_new <= 1e-9 * cost and cost > 1e-18
                 x, r, cost = x_new, r_new, cost_new
-                damping = max(damping / 10.0, 1e-12)
+                damping = 0.0 if damping < 1e-9 else damping / 10.0
                 if small or stationary or cost < 1e-24:
                     converged = True
                     break
                 jac = kernel.jacobian(cache_new)
             else:
-                damping *= 10.0
+                damping = max(10.0 * damping, 1e-6)
                 if small or damping > 1e12:
                     converged = True  # a stationary point: no step lowers the cost
                     break
         residual = math.sqrt(cost)
-        x[3:] = np.remainder(x[3:] + math.pi, 2.0 * math.pi) - math.pi
+        if float(np.abs(x[3:]).max()) > math.pi:
+            x[3:] = np.remainder(x[3:] + math.pi, 2.0 * math.pi) - math.pi
         result = ForwardGeometryResult(x, residual, iterations, converged)
         if converged and residual > self.residual_tolerance:
             result = ForwardGeometryResult(x, residual, iterations, False)

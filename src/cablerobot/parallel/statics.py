@@ -56,6 +56,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cablerobot.errors import CableRobotError, ShapeError
+from cablerobot.linalg import solve_spd
 from cablerobot.spatial import FloatArray, as_float_array
 
 if TYPE_CHECKING:
@@ -280,10 +281,9 @@ def _finish_single(
         err = mat @ t + w
         res = float(np.sqrt(err @ err))
         if res > 1e-10:
-            try:
-                t = t - mat.T @ np.linalg.solve(mat @ mat.T, err)
-            except np.linalg.LinAlgError:  # rank-deficient W: the minimum-norm correction W⁺ err
-                t = t - np.linalg.lstsq(mat, err, rcond=None)[0]
+            y = solve_spd(mat @ mat.T, err)
+            # The minimum-norm correction W⁺ err (by least squares where W is rank deficient).
+            t = t - (mat.T @ y if y is not None else np.linalg.lstsq(mat, err, rcond=None)[0])
             err = mat @ t + w
             res = float(np.sqrt(err @ err))
         tol = _bound_tol(lo, hi)
@@ -305,9 +305,8 @@ def _closed_form_single(
     free = np.ones(m, dtype=bool)
     for _ in range(m - 5):
         wf = mat[:, free]
-        try:
-            y = np.linalg.solve(wf @ wf.T, -w - mat @ base)
-        except np.linalg.LinAlgError:
+        y = solve_spd(wf @ wf.T, -w - mat @ base)
+        if y is None:  # the free cables' wrench matrix lost rank
             return None
         t = base.copy()
         t[free] += wf.T @ y
