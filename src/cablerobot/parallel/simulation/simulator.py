@@ -284,12 +284,13 @@ class Simulator:
         ds_max = speed_limit * rw * dt
 
         cab = plant.cables
-        ea = np.ascontiguousarray(cab.axial_stiffness, dtype=np.float64)
-        ca = np.ascontiguousarray(cab.axial_damping, dtype=np.float64)
+        # writable contiguous copies: one compiled signature of the kernel for every run
+        ea = np.array(cab.axial_stiffness, dtype=np.float64)
+        ca = np.array(cab.axial_damping, dtype=np.float64)
         routing = np.asarray(cab.routing_length, dtype=np.float64)
 
-        a_t = np.ascontiguousarray(plant.exit_points.T)  # (3, m)
-        b_p = np.ascontiguousarray(plant.anchor_points.T)  # (3, m)
+        a_t = np.array(plant.exit_points.T, dtype=np.float64, order="C")  # (3, m)
+        b_p = np.array(plant.anchor_points.T, dtype=np.float64, order="C")  # (3, m)
         pul = plant.pulleys
         use_pulleys = pul is not None and bool(np.any(pul.radius > 0.0))
         rho = np.zeros(m)
@@ -297,8 +298,8 @@ class Simulator:
         k_t[2] = 1.0
         if use_pulleys:
             assert pul is not None
-            rho = np.ascontiguousarray(pul.radius, dtype=np.float64)
-            k_t = np.ascontiguousarray(pul.axes.T, dtype=np.float64)
+            rho = np.array(pul.radius, dtype=np.float64)
+            k_t = np.array(pul.axes.T, dtype=np.float64, order="C")
         n_pul = self.pulley_update_steps
 
         # ---------------- state (kernel layout, see cablerobot.parallel.simulation.kernel)
