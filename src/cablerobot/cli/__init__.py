@@ -22,7 +22,9 @@ from cablerobot.errors import CableRobotError
 #: Modules that add commands to the ``cablerobot`` group (each defines ``register(group)``).
 COMMAND_MODULES = [
     "cablerobot.cli.parallel",
+    "cablerobot.cli.continuum",
     "cablerobot.cli.reproduce",
+    "cablerobot.cli.control",
     "cablerobot.cli.simulate",
     "cablerobot.cli.demo",
     "cablerobot.cli.statics",

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.parallel import geometry
+from cablerobot.parallel.control.parameters import ControlParameters
 from cablerobot.parallel.forward import ForwardGeometryResult, ForwardGeometrySolver
 from cablerobot.spatial import FloatArray
 
@@ -110,6 +111,8 @@ class ParallelRobot:
     sensors: SensorParameters | None = None
 
     # --- control attributes go here ---
+    #: The controllers' gains and models (the file's ``control`` section), or None.
+    control: ControlParameters | None = None
 
     @property
     def num_cables(self) -> int:

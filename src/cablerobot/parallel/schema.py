@@ -30,6 +30,7 @@ from annotated_types import Len
 from pydantic import Field, Strict
 
 from cablerobot.errors import Problem, RobotFileError
+from cablerobot.parallel.control.parameters import ControlParameters
 from cablerobot.parallel.robot import Cable, ParallelRobot, Platform, _frozen
 from cablerobot.robotfile import validate_model
 from cablerobot.schema_types import (
@@ -61,6 +62,34 @@ class PlatformSpec(StrictModel):
     mass: PositiveFinite
     center_of_mass: Vec3
     inertia: Mat3
+
+
+class ControlSpec(StrictModel):
+    """The optional ``control`` section: the controllers' gains and models, e.g.::
+
+        control:
+          period: 0.01                  # s, control period
+          kp: 0.10                      # N m/rad, motor side
+          kd: 0.03                      # N m s/rad
+          winch_radius: 0.06            # m, the controller's model
+          reduction: 40.0
+          coulomb_friction: 0.2         # N m, eq. 14
+          viscous_friction: 0.0012      # N m s/rad
+          friction_speed_band: 1.0      # rad/s
+          estimator_time_constant: 0.25 # s
+
+    See :class:`~cablerobot.parallel.control.parameters.ControlParameters` for each field.
+    """
+
+    period: PositiveFinite
+    kp: PositiveFinite
+    kd: NonNegativeFinite
+    winch_radius: PositiveFinite
+    reduction: PositiveFinite
+    coulomb_friction: NonNegativeFinite
+    viscous_friction: NonNegativeFinite
+    friction_speed_band: PositiveFinite
+    estimator_time_constant: PositiveFinite
 
 
 #: One value for every cable, or a list of one value per cable.
@@ -134,6 +163,7 @@ class ParallelRobotSpec(StrictModel):
     sensors: SensorsSpec | None = None
 
     # --- control section goes here ---
+    control: ControlSpec | None = None
 
 
 def _semantic_problems(spec: ParallelRobotSpec) -> list[Problem]:
@@ -360,4 +390,5 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
         # --- simulation fields ---
         **_build_simulation(spec, []),
         # --- control fields ---
+        control=None if spec.control is None else ControlParameters(**spec.control.model_dump()),
     )
