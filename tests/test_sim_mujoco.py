@@ -82,3 +82,53 @@ def test_offset_centre_of_mass_and_rotations_agree(caroca):
     assert np.ptp(cmp.pose_mujoco[:, 3:], axis=0).min() > 0.2  # it does turn about each axis
     assert cmp.max_position_difference < 1e-9
     assert cmp.max_orientation_difference < 1e-9
+
+
+def _with_simulation_sections(robot, caroca):
+    """A robot of the shared test geometries with CAROCA's drives, cables and sensors."""
+    from dataclasses import replace
+
+    from cablerobot.parallel.simulation import CableParameters, DriveParameters
+
+    m = robot.num_cables
+    d, c = caroca.drives, caroca.cable_model
+
+    def per(v):
+        return np.full(m, float(np.asarray(v).ravel()[0]))
+
+    drives = DriveParameters(
+        d.reduction, d.winch_radius, per(d.inertia), d.nominal_torque, d.peak_torque,
+        d.speed_limit, per(d.coulomb_friction), per(d.viscous_friction),
+    )  # fmt: skip
+    cables = CableParameters(per(c.axial_stiffness), per(c.axial_damping), per(c.routing_length))
+    return replace(robot, drives=drives, cable_model=cables, sensors=caroca.sensors, pulleys=None)
+
+
+@pytest.mark.parametrize(
+    "name", ["fully-constrained-8", "suspended-6-shared", "fully-constrained-7"]
+)
+def test_other_geometries_agree(caroca, name):
+    """6, 7 and 8 cables, suspended and fully constrained: the same scheme agrees.
+
+    The two fully constrained test geometries cannot hold their platform against gravity (every
+    cable twists it the same way about z), so the platform falls and turns while cables go slack
+    and taut again: a test of the unilateral cables. Cable damping is off here because MuJoCo also
+    damps a slack tendon.
+    """
+    from dataclasses import replace
+
+    from tests.conftest import robot_geometries
+    from tests.sim_helpers import QuinticPath
+
+    robot = _with_simulation_sections(robot_geometries()[name], caroca)
+    robot = replace(
+        robot, cable_model=replace(robot.cable_model, axial_damping=np.zeros(robot.num_cables))
+    )
+    start = np.asarray(robot.home_pose, dtype=float)
+    end = start + np.array([0.05, -0.04, 0.03, 0.02, -0.03, 0.04])
+    path = QuinticPath([start, end], 2.0)
+    cmp = compare_open_loop(robot, path, integrator="Euler")
+    assert np.max(np.abs(cmp.pose_mujoco[-1] - cmp.pose_mujoco[0])) > 0.01  # it moved
+    # rounding differences grow a little in the undamped oscillations (measured: ≤ 3e-9)
+    assert cmp.max_position_difference < 1e-7
+    assert cmp.max_orientation_difference < 1e-7

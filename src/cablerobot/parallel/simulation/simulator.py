@@ -255,7 +255,15 @@ class Simulator:
         n_steps = (n_samples - 1) * n_ctrl
 
         x0 = np.asarray(trajectory.sample(np.float64(0.0)).pose, dtype=np.float64).reshape(6)
-        _, rest0, _ = self.homing(x0)
+        _, rest0, t_home = self.homing(x0)
+        # how far the homing tensions are from holding the platform (0 inside the static workspace)
+        body0 = self.body_at(0.0)
+        homing_residual = float(
+            np.linalg.norm(
+                plant.cable_geometry(x0).wrench_matrix @ t_home
+                + gravity_wrench(x0, body0.mass, body0.center_of_mass)
+            )
+        )
 
         if motor_angles is not None and controller is not None:
             raise SimulationSetupError("give either a controller or prescribed motor_angles")
@@ -488,6 +496,7 @@ class Simulator:
                 for pl in self.payloads
             ],
             "integrator": "semi-implicit Euler, implicit drive friction",
+            "homing_residual_n": homing_residual,
         }
         return SimulationResult(
             time=rec_t,
