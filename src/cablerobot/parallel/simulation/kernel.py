@@ -29,7 +29,6 @@ import math
 from typing import Any
 
 import numba
-import numpy as np
 
 __all__ = ["advance", "cable_forces", "update_pulleys"]
 
@@ -231,22 +230,3 @@ def _advance(  # type: ignore[no-untyped-def]
 update_pulleys: Any = _jit(_update_pulleys)
 cable_forces: Any = _jit(_cable_forces)
 advance: Any = _jit(_advance)
-
-
-def warm_up() -> None:
-    """Compile (or load from the cache) the kernels on a tiny problem."""
-    m = 1
-    state = np.zeros(13)
-    state[2], state[3] = -1.0, 1.0
-    body = np.zeros(22)
-    body[0] = 1.0
-    body[4] = body[8] = body[12] = body[13] = body[17] = body[21] = 1.0
-    pts = np.zeros((3, m))
-    k = np.zeros((3, m))
-    k[2] = 1.0
-    ones = np.ones(m)
-    advance(
-        0, 1, 1, True, state, body, pts, pts + 0.5, k, 0.1 * ones, pts.copy(), np.zeros(m),
-        np.ones((2, m)), np.zeros(m), ones, ones, 1e-3, -9.81, ones, np.zeros(m), ones, ones,
-        1.0, False, False, np.zeros((1, m)), np.zeros(m), np.zeros(6),
-    )  # fmt: skip
