@@ -162,3 +162,51 @@ def test_platform_on_undamped_cables_conserves_energy(caroca):
     fine = _undamped_energy_drift(caroca, 2.5e-4)
     assert coarse < 0.1
     assert fine < coarse / 2.5
+
+
+def test_kernel_forces_match_the_vectorised_models(caroca, rng):
+    """The compiled step's pulley update and cable forces against `Plant.cable_geometry`,
+    `cable_tensions` and W t, at random poses, twists and rest lengths."""
+    from scipy.spatial.transform import Rotation
+
+    from cablerobot.parallel.simulation import kernel
+
+    plant = Plant.from_robot(caroca)
+    m = caroca.num_cables
+    c = plant.cables
+    dt = 1e-3
+    a_t = np.array(plant.exit_points.T, order="C")
+    b_p = np.array(plant.anchor_points.T, order="C")
+    k_t = np.array(plant.pulleys.axes.T, order="C")
+    rho = np.array(plant.pulleys.radius)
+    for _ in range(50):
+        pose = caroca.home_pose + np.concatenate(
+            [rng.uniform(-0.6, 0.6, 3), rng.uniform(-0.2, 0.2, 3)]
+        )
+        twist = rng.normal(size=6) * 0.2
+        geo = plant.cable_geometry(pose)
+        rest = geo.lengths - rng.uniform(1e-4, 5e-3, m)
+        rest[rng.integers(m)] += 6e-3  # one slack cable
+        ds = rng.normal(size=m) * 1e-4
+        state = np.zeros(13)
+        state[:3] = pose[:3]
+        state[3:7] = np.roll(Rotation.from_euler("xyz", pose[3:]).as_quat(), 1)  # w x y z
+        state[7:] = twist
+        lens = np.vstack([rest, rest + c.routing_length])
+        arc = np.zeros(m)
+        a_eff = a_t.copy()
+        tens, wrench = np.zeros(m), np.zeros(6)
+        kernel.update_pulleys(state, b_p, a_t, k_t, rho, a_eff, arc, lens)
+        kernel.cable_forces(
+            state, b_p, a_eff, lens, ds, np.array(c.axial_stiffness), np.array(c.axial_damping),
+            dt, tens, wrench,
+        )  # fmt: skip
+        np.testing.assert_allclose(a_eff.T, geo.exit_points, atol=1e-12)
+        rate = -np.sum(geo.unit_vectors * (twist[:3] + np.cross(twist[3:], geo.anchors)), axis=1)
+        want = cable_tensions(
+            geo.lengths - rest, rate - ds / dt, rest + c.routing_length,
+            axial_stiffness=c.axial_stiffness, axial_damping=c.axial_damping,
+        )  # fmt: skip
+        np.testing.assert_allclose(tens, want, rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(wrench, geo.wrench_matrix @ want, rtol=1e-9, atol=1e-6)
+        assert np.any(tens == 0.0) and np.any(tens > 0.0)
