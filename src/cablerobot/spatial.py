@@ -19,6 +19,13 @@ GRAVITY = np.array([0.0, 0.0, -9.81])
 GRAVITY.setflags(write=False)
 
 
+def frozen_array(values: ArrayLike) -> FloatArray:
+    """A read-only float64 copy of ``values`` (for the arrays held by frozen dataclasses)."""
+    arr = np.array(values, dtype=np.float64)
+    arr.setflags(write=False)
+    return arr
+
+
 def as_float_array(value: ArrayLike, name: str, last: tuple[int, ...]) -> FloatArray:
     """Convert ``value`` to a float array and check its trailing shape.
 

@@ -21,17 +21,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.continuum import kinematics
-from cablerobot.spatial import FloatArray
+from cablerobot.spatial import FloatArray, frozen_array
 
 if TYPE_CHECKING:
     from cablerobot.continuum.cosserat import CosseratSolution
     from cablerobot.continuum.friction import UnitStatics
-
-
-def _frozen(values: ArrayLike) -> FloatArray:
-    arr = np.array(values, dtype=np.float64)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True)
@@ -206,17 +200,19 @@ class ContinuumRobot:
     @cached_property
     def cable_radii(self) -> FloatArray:
         """d_i, shape (m,) (m)."""
-        return _frozen([c.radius for c in self.cables])
+        return frozen_array([c.radius for c in self.cables])
 
     @cached_property
     def cable_angles(self) -> FloatArray:
         """β_i, shape (m,) (rad)."""
-        return _frozen([c.angle for c in self.cables])
+        return frozen_array([c.angle for c in self.cables])
 
     @cached_property
     def unit_lengths(self) -> FloatArray:
         """Length of every unit from the base, shape (N,) (m)."""
-        return _frozen(np.concatenate([np.full(s.units, s.unit_length) for s in self.sections]))
+        return frozen_array(
+            np.concatenate([np.full(s.units, s.unit_length) for s in self.sections])
+        )
 
     @cached_property
     def unit_section(self) -> tuple[int, ...]:
@@ -235,7 +231,7 @@ class ContinuumRobot:
         out = np.zeros((self.num_cables, self.num_units))
         for i, end in enumerate(self.cable_end_unit):
             out[i, :end] = 1.0
-        return _frozen(out)
+        return frozen_array(out)
 
     def section_frames(self, kappa: ArrayLike, phi: ArrayLike) -> kinematics.Frame:
         """Tip frame of every section for piecewise constant curvature.

@@ -15,18 +15,12 @@ from numpy.typing import ArrayLike
 from cablerobot.parallel import geometry
 from cablerobot.parallel.control.parameters import ControlParameters
 from cablerobot.parallel.forward import ForwardGeometryResult, ForwardGeometrySolver
-from cablerobot.spatial import FloatArray
+from cablerobot.spatial import FloatArray, frozen_array
 
 if TYPE_CHECKING:
     from cablerobot.parallel.simulation.cables import CableParameters, PulleyParameters
     from cablerobot.parallel.simulation.drives import DriveParameters
     from cablerobot.parallel.simulation.sensors import SensorParameters
-
-
-def _frozen(values: ArrayLike) -> FloatArray:
-    arr = np.array(values, dtype=np.float64)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True)
@@ -97,7 +91,7 @@ class ParallelRobot:
     name: str
     cables: tuple[Cable, ...]
     platform: Platform
-    home_pose: FloatArray = field(default_factory=lambda: _frozen(np.zeros(6)))
+    home_pose: FloatArray = field(default_factory=lambda: frozen_array(np.zeros(6)))
     description: str = ""
     source: str = ""
     # --- simulation attributes (drives, cable model, pulleys, sensors) go here ---
@@ -127,22 +121,22 @@ class ParallelRobot:
     @cached_property
     def exit_points(self) -> FloatArray:
         """``A_i`` stacked, shape (m, 3), Fb (m)."""
-        return _frozen([c.exit_point for c in self.cables])
+        return frozen_array([c.exit_point for c in self.cables])
 
     @cached_property
     def anchor_points(self) -> FloatArray:
         """``B_i`` stacked, shape (m, 3), Fp (m)."""
-        return _frozen([c.anchor_point for c in self.cables])
+        return frozen_array([c.anchor_point for c in self.cables])
 
     @cached_property
     def tension_min(self) -> FloatArray:
         """Lower tension bounds, shape (m,) (N)."""
-        return _frozen([c.tension_min for c in self.cables])
+        return frozen_array([c.tension_min for c in self.cables])
 
     @cached_property
     def tension_max(self) -> FloatArray:
         """Upper tension bounds, shape (m,) (N); ``inf`` where unbounded."""
-        return _frozen([c.tension_max for c in self.cables])
+        return frozen_array([c.tension_max for c in self.cables])
 
     def inverse_geometry(self, pose: ArrayLike) -> geometry.CableGeometry:
         """Cable lengths, unit vectors and wrench matrix for poses ``(..., 6)``; see

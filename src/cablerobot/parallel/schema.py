@@ -31,7 +31,7 @@ from pydantic import Field, Strict
 
 from cablerobot.errors import Problem, RobotFileError
 from cablerobot.parallel.control.parameters import ControlParameters
-from cablerobot.parallel.robot import Cable, ParallelRobot, Platform, _frozen
+from cablerobot.parallel.robot import Cable, ParallelRobot, Platform
 from cablerobot.robotfile import validate_model
 from cablerobot.schema_types import (
     Finite,
@@ -41,6 +41,7 @@ from cablerobot.schema_types import (
     StrictModel,
     Vec3,
 )
+from cablerobot.spatial import frozen_array
 
 #: Degrees of freedom of the platform (spatial robots).
 PLATFORM_DOF = 6
@@ -292,34 +293,34 @@ def _build_simulation(spec: ParallelRobotSpec, problems: list[Problem]) -> dict[
         out["drives"] = DriveParameters(
             reduction=d.reduction,
             winch_radius=d.winch_radius,
-            inertia=_frozen(_per_cable(d.inertia, m, "drives.inertia", problems)),
+            inertia=frozen_array(_per_cable(d.inertia, m, "drives.inertia", problems)),
             nominal_torque=d.nominal_torque,
             peak_torque=d.peak_torque,
             speed_limit=d.speed_limit,
-            coulomb_friction=_frozen(
+            coulomb_friction=frozen_array(
                 _per_cable(d.coulomb_friction, m, "drives.coulomb_friction", problems)
             ),
-            viscous_friction=_frozen(
+            viscous_friction=frozen_array(
                 _per_cable(d.viscous_friction, m, "drives.viscous_friction", problems)
             ),
         )
     if spec.cable_model is not None:
         c = spec.cable_model
         out["cable_model"] = CableParameters(
-            axial_stiffness=_frozen(
+            axial_stiffness=frozen_array(
                 _per_cable(c.axial_stiffness, m, "cable_model.axial_stiffness", problems)
             ),
-            axial_damping=_frozen(
+            axial_damping=frozen_array(
                 _per_cable(c.axial_damping, m, "cable_model.axial_damping", problems)
             ),
-            routing_length=_frozen(
+            routing_length=frozen_array(
                 _per_cable(c.routing_length, m, "cable_model.routing_length", problems)
             ),
         )
     if spec.pulleys is not None:
         out["pulleys"] = PulleyParameters(
-            radius=_frozen(_per_cable(spec.pulleys.radius, m, "pulleys.radius", problems)),
-            axes=_frozen(_axes(spec.pulleys.axis, m, problems)),
+            radius=frozen_array(_per_cable(spec.pulleys.radius, m, "pulleys.radius", problems)),
+            axes=frozen_array(_axes(spec.pulleys.axis, m, problems)),
             reference=spec.pulleys.reference,
         )
     if spec.sensors is not None:
@@ -362,8 +363,8 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
     cables = tuple(
         Cable(
             name=c.name if c.name is not None else str(i + 1),
-            exit_point=_frozen(c.exit_point),
-            anchor_point=_frozen(c.anchor_point),
+            exit_point=frozen_array(c.exit_point),
+            anchor_point=frozen_array(c.anchor_point),
             tension_min=c.tension_min,
             tension_max=float("inf") if c.tension_max is None else c.tension_max,
         )
@@ -371,15 +372,15 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
     )
     platform = Platform(
         mass=spec.platform.mass,
-        center_of_mass=_frozen(spec.platform.center_of_mass),
-        inertia=_frozen(spec.platform.inertia),
+        center_of_mass=frozen_array(spec.platform.center_of_mass),
+        inertia=frozen_array(spec.platform.inertia),
     )
     if spec.home_pose is not None:
-        home = _frozen(spec.home_pose)
+        home = frozen_array(spec.home_pose)
     else:
         exits = np.array([c.exit_point for c in spec.cables])
         anchors = np.array([c.anchor_point for c in spec.cables])
-        home = _frozen([*(exits.mean(axis=0) - anchors.mean(axis=0)), 0.0, 0.0, 0.0])
+        home = frozen_array([*(exits.mean(axis=0) - anchors.mean(axis=0)), 0.0, 0.0, 0.0])
     return ParallelRobot(
         name=spec.name,
         cables=cables,

@@ -60,7 +60,7 @@ from cablerobot.parallel.statics import (
     check_problem,
     lp_tensions,
 )
-from cablerobot.spatial import GRAVITY, FloatArray, as_float_array, rpy_to_matrix
+from cablerobot.spatial import GRAVITY, FloatArray, as_float_array, frozen_array, rpy_to_matrix
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -76,12 +76,6 @@ WorkspaceKind = Literal["wrench-feasible", "static", "wrench-closure"]
 
 
 # --------------------------------------------------------------------------- wrench sets
-
-
-def _frozen(values: ArrayLike) -> FloatArray:
-    arr = np.array(values, dtype=np.float64)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True)
@@ -109,8 +103,8 @@ class WrenchSet:
     mass_max: float
     com_min: FloatArray
     com_max: FloatArray
-    extra_wrenches: FloatArray = field(default_factory=lambda: _frozen(np.zeros((1, 6))))
-    gravity: FloatArray = field(default_factory=lambda: _frozen(GRAVITY))
+    extra_wrenches: FloatArray = field(default_factory=lambda: frozen_array(np.zeros((1, 6))))
+    gravity: FloatArray = field(default_factory=lambda: frozen_array(GRAVITY))
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.mass_min <= self.mass_max:
@@ -124,10 +118,12 @@ class WrenchSet:
         extra = as_float_array(self.extra_wrenches, "extra_wrenches", (6,))
         if extra.ndim != 2 or extra.shape[0] < 1:
             raise ShapeError(f"Expected `extra_wrenches` to have shape (k, 6), got {extra.shape}")
-        object.__setattr__(self, "com_min", _frozen(lo))
-        object.__setattr__(self, "com_max", _frozen(hi))
-        object.__setattr__(self, "extra_wrenches", _frozen(extra))
-        object.__setattr__(self, "gravity", _frozen(as_float_array(self.gravity, "gravity", (3,))))
+        object.__setattr__(self, "com_min", frozen_array(lo))
+        object.__setattr__(self, "com_max", frozen_array(hi))
+        object.__setattr__(self, "extra_wrenches", frozen_array(extra))
+        object.__setattr__(
+            self, "gravity", frozen_array(as_float_array(self.gravity, "gravity", (3,)))
+        )
 
     @classmethod
     def payload(
@@ -164,9 +160,9 @@ class WrenchSet:
         return cls(
             float(mass),
             float(mass if mass_max is None else mass_max),
-            _frozen(c - h),
-            _frozen(c + h),
-            _frozen(extra),
+            frozen_array(c - h),
+            frozen_array(c + h),
+            frozen_array(extra),
         )
 
     def corner_parameters(self) -> tuple[FloatArray, FloatArray]:
@@ -572,11 +568,11 @@ class PoseGrid:
                 f"expected lower < upper and ≥ 1 cell per axis, got {lo}, {hi}, {shape}"
             )
         axes = [
-            _frozen(lo[k] + (np.arange(shape[k]) + 0.5) * (hi[k] - lo[k]) / shape[k])
+            frozen_array(lo[k] + (np.arange(shape[k]) + 0.5) * (hi[k] - lo[k]) / shape[k])
             for k in range(3)
         ]
         rpy = np.atleast_2d(as_float_array(orientations, "orientations", (3,)))
-        return cls(axes[0], axes[1], axes[2], _frozen(rpy))
+        return cls(axes[0], axes[1], axes[2], frozen_array(rpy))
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -678,10 +674,10 @@ class WorkspaceResult:
         """Read a result written by :meth:`save`."""
         with np.load(path) as data:
             grid = PoseGrid(
-                _frozen(data["x"]),
-                _frozen(data["y"]),
-                _frozen(data["z"]),
-                _frozen(data["orientations"]),
+                frozen_array(data["x"]),
+                frozen_array(data["y"]),
+                frozen_array(data["z"]),
+                frozen_array(data["orientations"]),
             )
             return cls(
                 grid,
