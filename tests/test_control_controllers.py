@@ -14,8 +14,8 @@ from cablerobot.parallel.control.controllers import (
     PDFFRTController,
     make_controller,
     pseudo_inverse_apply,
-    single_pose_geometry,
 )
+from cablerobot.parallel.geometry import single_pose_geometry
 
 G6 = np.array([0.0, 0.0, -9.81, 0.0, 0.0, 0.0])
 

@@ -223,7 +223,8 @@ def test_real_time_filter_is_a_first_order_low_pass() -> None:
 def test_pulley_geometry_agrees_with_the_simulators(
     caroca: ParallelRobot, rng: np.random.Generator
 ) -> None:
-    """Two independent write-ups of the swivel pulley (this package's and the plant's) agree."""
+    """The estimator's pulley geometry (pose, axis sign, wrench matrix) is the plant's: the
+    controllers see exactly the cables the simulator pulls on."""
     from cablerobot.parallel.simulation import Plant
 
     plant = Plant.from_robot(caroca, pulleys=True)

@@ -19,6 +19,7 @@ leading shape. Large batches are processed in cache-sized chunks.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -147,6 +148,51 @@ def _kernel(
     wrench[5] -= qy * ux
 
 
+def _rotation(roll: float, pitch: float, yaw: float) -> FloatArray:
+    """``bRp`` (3, 3) of one pose, from Python floats."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def single_pose_geometry(
+    exit_points: FloatArray, anchor_points: FloatArray, pose: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Lengths ``(m,)`` and wrench matrix ``(6, m)`` at one pose ``(6,)``: the fast path for loops.
+
+    Same model as :func:`inverse_geometry` (eq. 1–4) without its batch handling, which costs more
+    than the arithmetic for one pose. ``exit_points`` and ``anchor_points`` are ``(m, 3)``.
+    """
+    return single_pose_geometry_rows(
+        np.ascontiguousarray(exit_points.T), np.ascontiguousarray(anchor_points.T), pose
+    )
+
+
+def single_pose_geometry_rows(
+    a_t: FloatArray, b_t: FloatArray, pose: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`single_pose_geometry` on points stored as ``(3, m)`` component rows (no copies)."""
+    q = _rotation(pose[3], pose[4], pose[5]) @ b_t
+    v = a_t - q
+    v[0] -= pose[0]
+    v[1] -= pose[1]
+    v[2] -= pose[2]
+    lengths = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    w = np.empty((6, a_t.shape[1]))
+    u = np.divide(v, lengths, out=w[:3])
+    w[3] = q[1] * u[2] - q[2] * u[1]
+    w[4] = q[2] * u[0] - q[0] * u[2]
+    w[5] = q[0] * u[1] - q[1] * u[0]
+    return lengths, w
+
+
 def inverse_geometry(
     exit_points: ArrayLike, anchor_points: ArrayLike, pose: ArrayLike
 ) -> CableGeometry:
@@ -176,6 +222,9 @@ def inverse_geometry(
     """
     a, b = _check_points(exit_points, anchor_points)
     x = as_float_array(pose, "pose", (6,))
+    if x.ndim == 1:
+        lengths1, wrench1 = single_pose_geometry_rows(a.T, b.T, x)
+        return CableGeometry(pose=x, anchor_points=b, lengths=lengths1, wrench_matrix=wrench1)
     lead = x.shape[:-1]
     m = a.shape[0]
     flat = np.ascontiguousarray(x.reshape(-1, 6).T)

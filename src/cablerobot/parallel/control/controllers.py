@@ -43,6 +43,7 @@ import numpy as np
 from cablerobot.errors import CableRobotError
 from cablerobot.parallel.control.estimation import G, RealTimePayloadEstimator
 from cablerobot.parallel.control.parameters import ControlParameters
+from cablerobot.parallel.geometry import single_pose_geometry_rows
 from cablerobot.spatial import FloatArray
 
 if TYPE_CHECKING:
@@ -74,50 +75,6 @@ class DesiredTrajectory(Protocol):
 
 #: Gravity as a 6-vector (Fb): the acceleration term of eq. 15.
 GRAVITY_6 = np.array([0.0, 0.0, -G, 0.0, 0.0, 0.0])
-
-
-def _rotation(roll: float, pitch: float, yaw: float) -> FloatArray:
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-
-
-def single_pose_geometry(
-    exit_points: FloatArray, anchor_points: FloatArray, pose: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Lengths ``(m,)`` and wrench matrix ``(6, m)`` at one pose — the fast path of the control loop.
-
-    Same model as :func:`cablerobot.parallel.geometry.inverse_geometry` (fixed exit points, eq. 1–4)
-    without its batch handling. ``exit_points`` and ``anchor_points`` are ``(m, 3)``.
-    """
-    return _geometry_t(
-        np.ascontiguousarray(exit_points.T), np.ascontiguousarray(anchor_points.T), pose
-    )
-
-
-def _geometry_t(
-    a_t: FloatArray, b_t: FloatArray, pose: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """:func:`single_pose_geometry` on points stored as ``(3, m)`` (component rows)."""
-    q = _rotation(pose[3], pose[4], pose[5]) @ b_t
-    v = a_t - q
-    v[0] -= pose[0]
-    v[1] -= pose[1]
-    v[2] -= pose[2]
-    lengths = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    w = np.empty((6, a_t.shape[1]))
-    u = np.divide(v, lengths, out=w[:3])
-    w[3] = q[1] * u[2] - q[2] * u[1]
-    w[4] = q[2] * u[0] - q[0] * u[2]
-    w[5] = q[0] * u[1] - q[1] * u[0]
-    return lengths, w
 
 
 def pseudo_inverse_apply(w: FloatArray, wrench: FloatArray) -> FloatArray:
@@ -185,7 +142,7 @@ class MotorSpaceController:
 
         Fixed exit points (eq. 1–4), as in the study.
         """
-        return _geometry_t(self._a_t, self._b_t, pose)
+        return single_pose_geometry_rows(self._a_t, self._b_t, pose)
 
     def reset(self, initial_motor_angles: FloatArray | None = None) -> None:
         """Start a new run (clears the telemetry; PDFFRT also restarts its estimator)."""

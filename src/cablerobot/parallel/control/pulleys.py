@@ -6,13 +6,10 @@ arrives at ``S_i`` travelling along ``−e_i``, is tangent to the pulley there, 
 (radius ``ρ_i``) and leaves it tangentially at the exit point ``C_i`` towards the platform anchor
 ``B_i``. The pulley plane contains the axis and ``B_i`` (the swivel angle follows the cable).
 
-In the pulley plane, with coordinates ``(x, y)`` along ``n_i`` (the horizontal — perpendicular to
-``e_i`` — direction from ``S_i`` towards ``B_i``) and ``e_i``, the centre is ``M_i = S_i + ρ_i n_i``,
-``S_i`` is at angle π from ``M_i``, and the cable wraps counter-clockwise from ``S_i`` to ``C_i``:
-
-- ``v = B_i − M_i`` in plane coordinates, ``d = ‖v‖``, free length ``L = √(d² − ρ²)``;
-- ``C_i`` at angle ``φ = atan2(v_y, v_x) − arccos(ρ / d)`` from ``M_i``;
-- wrap angle ``β = (φ − π) mod 2π``; unwound length from ``S_i`` to ``B_i``: ``ρ β + L``.
+The geometry itself (wrap angle β, free span L, tangent point C_i, unwound length ``ρ β + L``) is
+the plant's model, :func:`cablerobot.parallel.simulation.cables.pulley_geometry`, whose swivel
+axis ``k_i = −e_i`` points away from the winch; this module adds the platform pose, the true
+wrench matrix and the forward geometric model.
 
 The gradient of that length with respect to ``B_i`` is ``−u_i`` (the unit vector from ``B_i`` to
 ``C_i``): the wrap and the swivel adjust without changing the length to first order. Hence the
@@ -30,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.errors import ConvergenceError, ShapeError
+from cablerobot.parallel.simulation import cables
 from cablerobot.spatial import FloatArray, as_float_array, euler_rate_matrix, rpy_to_matrix
 
 
@@ -152,20 +150,12 @@ def pulley_geometry(
     rot = rpy_to_matrix(x[..., 3:])
     anchors = np.einsum("...ij,mj->...mi", rot, b)
     points = x[..., None, :3] + anchors
-    d = points - s
-    h = np.einsum("...mi,mi->...m", d, e)
-    perp = d - h[..., None] * e
-    radial = np.linalg.norm(perp, axis=-1)
-    n = perp / np.maximum(radial, 1e-12)[..., None]
-    vx, vy = radial - rho, h
-    dist = np.hypot(vx, vy)
-    free = np.sqrt(np.maximum(dist * dist - rho * rho, 0.0))
-    phi = np.arctan2(vy, vx) - np.arccos(np.clip(rho / dist, -1.0, 1.0))
-    wrap = np.remainder(phi - np.pi, 2.0 * np.pi)
-    centre = s + rho[:, None] * n
-    exits = centre + rho[:, None] * (np.cos(phi)[..., None] * n + np.sin(phi)[..., None] * e)
-    vec = exits - points
-    units = vec / np.maximum(free, 1e-12)[..., None]
+    # The plant's swivel-pulley model; its axis k points up the post, away from the winch.
+    plant = cables.pulley_geometry(s, -e, rho, points)
+    wrap = plant.wrap_angles
+    free = plant.path_lengths - rho * wrap
+    exits = plant.exit_points
+    units = plant.unit_vectors
     wrench = np.concatenate([units, np.cross(anchors, units)], axis=-1)
     return PulleyGeometry(
         lengths=rho * wrap + free,
