@@ -7,7 +7,7 @@ import statistics
 import numpy as np
 from scipy.optimize import least_squares
 
-from _bench import Row, best_time, median_time, per_call_times
+from _bench import Row, best_time, per_call_times
 from cablerobot import load_parallel_robot
 from cablerobot.spatial import rpy_to_matrix
 from cablerobot.trajectory import load_trajectory
@@ -29,7 +29,7 @@ def run() -> list[Row]:
     batched = best_time(lambda: [robot.inverse_geometry(c) for c in chunks], repeat=5)
     whole = best_time(lambda: robot.inverse_geometry(poses), repeat=3)
     loop_n = 5000
-    loop = median_time(
+    loop = best_time(
         lambda: [robot.inverse_geometry(x).wrench_matrix for x in poses[:loop_n]], repeat=3
     )
     whole_rate, loop_rate = n / whole, loop_n / loop

@@ -106,17 +106,17 @@ def _gemm_operator(a: FloatArray, b: FloatArray) -> FloatArray:
 def _kernel(
     operator: FloatArray, pose: FloatArray, lengths: FloatArray, wrench: FloatArray
 ) -> None:
-    """Fill the outputs for a chunk of poses given transposed, ``pose`` of shape (6, n).
+    """Fill the outputs for a chunk of poses ``pose`` of shape (n, 6).
 
     Every array is laid out with the pose index last — ``lengths (m, n)``, ``wrench (6, m, n)`` —
     so that each elementwise operation runs over long contiguous rows; rotated anchors and cable
     vectors come from one matrix product.
     """
-    n = pose.shape[1]
+    n = pose.shape[0]
     m = lengths.shape[0]
-    cr, sr = np.cos(pose[3]), np.sin(pose[3])
-    cp, sp = np.cos(pose[4]), np.sin(pose[4])
-    cy, sy = np.cos(pose[5]), np.sin(pose[5])
+    cr, sr = np.cos(pose[:, 3]), np.sin(pose[:, 3])
+    cp, sp = np.cos(pose[:, 4]), np.sin(pose[:, 4])
+    cy, sy = np.cos(pose[:, 5]), np.sin(pose[:, 5])
     cols = np.empty((13, n))
     spcr, spsr = sp * cr, sp * sr
     cols[0] = cy * cp
@@ -128,7 +128,7 @@ def _kernel(
     cols[6] = -sp
     cols[7] = cp * sr
     cols[8] = cp * cr
-    cols[9:12] = pose[:3]
+    cols[9:12] = pose[:, :3].T
     cols[12] = 1.0
     qv = (operator @ cols).reshape(6, m, n)
     v = qv[3:]
@@ -227,14 +227,14 @@ def inverse_geometry(
         return CableGeometry(pose=x, anchor_points=b, lengths=lengths1, wrench_matrix=wrench1)
     lead = x.shape[:-1]
     m = a.shape[0]
-    flat = np.ascontiguousarray(x.reshape(-1, 6).T)
-    n = flat.shape[1]
+    flat = x.reshape(-1, 6)
+    n = flat.shape[0]
     lengths = np.empty((m, n))
     wrench = np.empty((6, m, n))
     operator = _gemm_operator(a, b)
     for s in range(0, n, CHUNK):
         e = min(s + CHUNK, n)
-        _kernel(operator, flat[:, s:e], lengths[:, s:e], wrench[..., s:e])
+        _kernel(operator, flat[s:e], lengths[:, s:e], wrench[..., s:e])
     return CableGeometry(
         pose=x,
         anchor_points=b,
