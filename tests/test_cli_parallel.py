@@ -88,6 +88,15 @@ def test_fk_with_negative_guess_values(caroca):
         (("fk", "caroca", "--lengths", *["3.5"] * 7, "9.0"), "lengths may be inconsistent"),
         (("ik", "nosuchrobot", "--pose", "0", "0", "1", "0", "0", "0"), "not a preset name"),
         (("ik", "caroca", "--pose", "0", "0"), "--pose"),
+        (
+            ("ik", "caroca", "--pose", "0", "0", "nan", "0", "0", "0"),
+            "'nan' is not a finite number",
+        ),
+        (("fk", "caroca", "--lengths", *["3.5"] * 7, "inf"), "'inf' is not a finite number"),
+        (
+            ("statics", "caroca", "--pose", "0", "0", "1.3", "0", "0", "0", "--mass", "nan"),
+            "'nan' is not a finite number",
+        ),
     ],
 )
 def test_errors_are_one_line_exit_2(args, needle):
@@ -97,6 +106,29 @@ def test_errors_are_one_line_exit_2(args, needle):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ")
     assert needle in lines[0]
+
+
+def test_fk_output_stays_in_radians_with_degrees(caroca):
+    """--degrees only converts typed angles (--guess); the result is always in radians."""
+    pose = np.array([0.1, 0.2, 1.2, 0.1, 0.0, -0.2])
+    lengths = [f"{v:.15f}" for v in caroca.cable_lengths(pose)]
+    code, out, _ = run(
+        "fk",
+        "caroca",
+        "--lengths",
+        *lengths,
+        "--guess",
+        "0",
+        "0",
+        "1.3",
+        "5",
+        "0",
+        "-10",
+        "--degrees",
+        "--json",
+    )
+    assert code == 0
+    np.testing.assert_allclose(json.loads(out)["pose"], pose, atol=1e-9)
 
 
 def test_info_summary():

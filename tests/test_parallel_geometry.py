@@ -112,3 +112,20 @@ def test_shape_errors(caroca):
         caroca.inverse_geometry([0, 0, 1])
     with pytest.raises(ShapeError, match="exit_points"):
         geometry.inverse_geometry(np.zeros((8, 3)), np.zeros((7, 3)), np.zeros(6))
+
+
+def test_geometry_kinds_are_what_they_say():
+    """The test robots' labels hold: 'fully-constrained-8' is in wrench closure at home (an LP finds
+    tensions t ≥ 1 with W t = 0), CAROCA is suspended (every cable pulls upwards at home)."""
+    from scipy.optimize import linprog
+
+    closure = ROBOTS["fully-constrained-8"]
+    w = closure.wrench_matrix(closure.home_pose)
+    res = linprog(np.zeros(8), A_eq=w, b_eq=np.zeros(6), bounds=[(1.0, None)] * 8, method="highs")
+    assert res.status == 0 and np.linalg.matrix_rank(w) == 6
+    crossed = ROBOTS["crossed-8"]
+    w = crossed.wrench_matrix(crossed.home_pose)
+    res = linprog(np.zeros(8), A_eq=w, b_eq=np.zeros(6), bounds=[(1.0, None)] * 8, method="highs")
+    assert res.status == 2  # infeasible: not in wrench closure
+    caroca = ROBOTS["caroca"]
+    assert np.all(caroca.inverse_geometry(caroca.home_pose).unit_vectors[:, 2] > 0)

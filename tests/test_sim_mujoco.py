@@ -104,9 +104,7 @@ def _with_simulation_sections(robot, caroca):
     return replace(robot, drives=drives, cable_model=cables, sensors=caroca.sensors, pulleys=None)
 
 
-@pytest.mark.parametrize(
-    "name", ["fully-constrained-8", "suspended-6-shared", "fully-constrained-7"]
-)
+@pytest.mark.parametrize("name", ["crossed-8", "suspended-6-shared", "cube-7"])
 def test_other_geometries_agree(caroca, name):
     """6, 7 and 8 cables, suspended and fully constrained: the same scheme agrees.
 

@@ -12,19 +12,11 @@ from cablerobot.parallel.geometry import gravity_wrench
 from cablerobot.spatial import rpy_to_matrix
 from cablerobot.trajectory import load_trajectory
 
-from .conftest import make_robot, robot_geometries
+from .conftest import robot_geometries
 
 ROBOTS = robot_geometries()
-_CORNERS = np.array([[x, y, z] for z in (1, -1) for x, y in [(1, 1), (1, -1), (-1, -1), (-1, 1)]])
-#: Fully constrained 8-cable robot in a 2 m cube, in wrench closure around its centre (exits at
-#: the cube's corners, anchors at the corners of a 0.4 m cube, bottom four permuted; found by
-#: enumerating the anchor permutations, confirmed by LP).
-CLOSURE_ROBOT = make_robot(
-    "closure-8",
-    _CORNERS.astype(float),
-    0.2 * _CORNERS[[0, 1, 2, 3, 5, 7, 4, 6]],
-    [0, 0, 0, 0, 0, 0],
-)
+#: Fully constrained 8-cable robot in wrench closure around its centre (see conftest).
+CLOSURE_ROBOT = ROBOTS["fully-constrained-8"]
 
 
 #: Waypoints A–E of the study's test path (Picard 2018; REFERENCE §3), positions of P (m).

@@ -180,16 +180,28 @@ def validate_model(model: type[M], data: Mapping[str, Any], origin: str) -> M:
     try:
         return model.model_validate(dict(data))
     except ValidationError as exc:
-        problems = []
+        problems: list[Problem] = []
+        alternatives: dict[str, list[str]] = {}
+        values: dict[str, Any] = {}
         for err in exc.errors(include_url=False):
-            path = format_path(tuple(err["loc"]))
+            keys = tuple(err["loc"])
+            # A union (e.g. "a number or one number per cable") reports one error per member,
+            # tagged with the member's type name in the location: fold them into one problem.
+            union = any(isinstance(k, str) and not k.isidentifier() for k in keys)
+            path = format_path(tuple(k for k in keys if isinstance(k, int) or k.isidentifier()))
             message = str(err["msg"])
             if message.startswith("Value error, "):
                 message = message[len("Value error, ") :]
-            if err["type"] == "missing":
+            if union:
+                alternatives.setdefault(path, []).append(message)
+                values.setdefault(path, err["input"])
+            elif err["type"] == "missing":
                 problems.append(Problem(path, "missing required key"))
             elif err["type"] == "extra_forbidden":
                 problems.append(Problem(path, "unknown key"))
             else:
                 problems.append(Problem(path, f"{message} (got {_describe(err['input'])})"))
+        for path, messages in alternatives.items():
+            text = " — or — ".join(dict.fromkeys(messages))
+            problems.append(Problem(path, f"{text} (got {_describe(values[path])})"))
         raise RobotFileError(origin, problems) from exc

@@ -469,7 +469,11 @@ def load_trajectory(source: str | Path) -> Trajectory:
         )
     from cablerobot.robotfile import parse_yaml
 
-    return build_trajectory(parse_yaml(path.read_text(encoding="utf-8"), str(path)), str(path))
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RobotFileError(str(path), [Problem("", f"cannot read the file ({exc})")]) from exc
+    return build_trajectory(parse_yaml(text, str(path)), str(path))
 
 
 def waypoints_of(trajectory: Trajectory) -> Sequence[tuple[str, FloatArray]]:

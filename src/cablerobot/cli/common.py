@@ -18,12 +18,39 @@ def parallel_robot(source: str) -> ParallelRobot:
     return load_parallel_robot(source)
 
 
-def pose_from_cli(values: tuple[float, ...], degrees: bool) -> np.ndarray:
-    """A pose ``[x, y, z, roll, pitch, yaw]`` from the command line (angles converted if degrees)."""
+def pose_from_cli(values: tuple[float, ...], degrees: bool, option: str = "--pose") -> np.ndarray:
+    """A pose ``[x, y, z, roll, pitch, yaw]`` from the command line (angles converted if degrees).
+
+    Raises
+    ------
+    click.BadParameter
+        If a value is NaN or infinite (naming ``option``).
+    """
     pose = np.array(values, dtype=float)
+    if not np.all(np.isfinite(pose)):
+        raise click.BadParameter(
+            f"every value must be finite, got {pose.tolist()}", param_hint=option
+        )
     if degrees:
         pose[3:] = np.radians(pose[3:])
     return pose
+
+
+class FiniteFloat(click.FloatRange):
+    """A float option that refuses NaN and ±inf (click's FLOAT and FloatRange accept both), with
+    optional bounds as :class:`click.FloatRange` (e.g. ``FiniteFloat(min=0.0)``)."""
+
+    name = "float"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        return number
+
+
+#: Use as ``type=finite_float`` for physical quantities typed on the command line.
+finite_float = FiniteFloat()
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -50,7 +77,7 @@ def echo_json(obj: Any) -> None:
 pose_option = click.option(
     "--pose",
     nargs=6,
-    type=float,
+    type=finite_float,
     required=True,
     metavar="X Y Z ROLL PITCH YAW",
     help="Platform pose: position of P in the base frame (m) and roll, pitch, yaw (rad).",

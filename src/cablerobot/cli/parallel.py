@@ -8,6 +8,7 @@ import numpy as np
 from cablerobot.cli.common import (
     degrees_option,
     echo_json,
+    finite_float,
     json_option,
     parallel_robot,
     pose_from_cli,
@@ -54,7 +55,7 @@ def ik(robot: str, pose: tuple[float, ...], degrees: bool, as_json: bool) -> Non
 @click.option(
     "--guess",
     nargs=6,
-    type=float,
+    type=finite_float,
     default=None,
     metavar="X Y Z ROLL PITCH YAW",
     help="Starting pose (m, rad); default the robot's home_pose.",
@@ -84,12 +85,10 @@ def fk(
             f"got {len(values)} lengths; {r.name} has {r.num_cables} cables",
             param_hint="--lengths",
         )
-    start = pose_from_cli(guess, degrees) if guess is not None else r.home_pose
+    start = pose_from_cli(guess, degrees, "--guess") if guess is not None else r.home_pose
     solver = r.forward_solver(residual_tolerance=tolerance)
     result = solver.solve(np.array(values), start)
-    pose = result.pose.copy()
-    if degrees:
-        pose[3:] = np.degrees(pose[3:])
+    pose = result.pose
     if as_json:
         echo_json(
             {
@@ -100,8 +99,7 @@ def fk(
             }
         )
         return
-    unit = "deg" if degrees else "rad"
-    click.echo(f"pose: {np.array2string(pose, precision=6)} (m, {unit})")
+    click.echo(f"pose: {np.array2string(pose, precision=6)} (m, rad)")
     click.echo(f"residual: {result.residual:.3e} m after {result.iterations} iterations")
 
 

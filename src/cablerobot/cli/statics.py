@@ -9,8 +9,10 @@ import click
 import numpy as np
 
 from cablerobot.cli.common import (
+    FiniteFloat,
     degrees_option,
     echo_json,
+    finite_float,
     json_option,
     parallel_robot,
     pose_from_cli,
@@ -35,14 +37,14 @@ from cablerobot.trajectory import load_trajectory
 @pose_option
 @click.option(
     "--mass",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     required=True,
     help="Total mass carried by the cables, platform and payload (kg).",
 )
 @click.option(
     "--com",
     nargs=3,
-    type=float,
+    type=finite_float,
     default=None,
     metavar="X Y Z",
     help="Centre of mass in the platform frame, relative to P (m); default the robot file's.",
@@ -108,16 +110,16 @@ def statics(
 )
 @click.option(
     "--mass",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     help="Total mass carried by the cables (kg); the lower end with --mass-max. Required unless "
     "--kind wrench-closure.",
 )
-@click.option("--mass-max", type=click.FloatRange(min=0.0), default=None, help="Upper mass (kg).")
+@click.option("--mass-max", type=FiniteFloat(min=0.0), default=None, help="Upper mass (kg).")
 @click.option(
     "--com",
     nargs=3,
-    type=float,
+    type=finite_float,
     default=None,
     metavar="X Y Z",
     help="Centre of mass in Fp relative to P (m); default the robot file's.",
@@ -125,7 +127,7 @@ def statics(
 @click.option(
     "--com-range",
     nargs=3,
-    type=float,
+    type=finite_float,
     default=None,
     metavar="DX DY DZ",
     help="Half widths of the centre-of-mass box around --com (m).",
@@ -133,7 +135,7 @@ def statics(
 @click.option(
     "--extra-wrench",
     nargs=6,
-    type=float,
+    type=finite_float,
     multiple=True,
     metavar="FX FY FZ MX MY MZ",
     help="A vertex of extra external wrenches on the platform (N, N·m about P, base frame); "
@@ -152,18 +154,18 @@ def statics(
 @click.option(
     "--lower",
     nargs=3,
-    type=float,
+    type=finite_float,
     default=None,
     metavar="X Y Z",
     help="Lower corner of the grid (m); default the exit points' box, from z = 0 up.",
 )
 @click.option(
-    "--upper", nargs=3, type=float, default=None, metavar="X Y Z", help="Upper corner (m)."
+    "--upper", nargs=3, type=finite_float, default=None, metavar="X Y Z", help="Upper corner (m)."
 )
 @click.option(
     "--orientation",
     nargs=3,
-    type=float,
+    type=finite_float,
     multiple=True,
     metavar="ROLL PITCH YAW",
     help="An orientation of the set (rad, or deg with --degrees); repeat; default 0 0 0.",
@@ -171,21 +173,21 @@ def statics(
 @degrees_option
 @click.option(
     "--clearance",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     help="Check cable–cable interference: smallest distance between cables (m).",
 )
 @click.option(
     "--platform-box",
     nargs=3,
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     metavar="LX LY LZ",
     help="Check cable–platform interference with a box of these sizes (m) centred on P.",
 )
 @click.option(
     "--characteristic-length",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=1.0,
     show_default=True,
     help="Length (m) dividing moments in the capacity margin.",
@@ -193,7 +195,7 @@ def statics(
 @click.option(
     "--waypoint",
     nargs=3,
-    type=float,
+    type=finite_float,
     multiple=True,
     metavar="X Y Z",
     help="A point of a polyline drawn over the figure (m); repeat.",

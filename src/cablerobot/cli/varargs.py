@@ -6,6 +6,7 @@ same command (so negative numbers such as ``-0.5`` are values, not options).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import click
@@ -38,11 +39,15 @@ class VariadicOption(click.Option):
 
 
 def parse_floats(values: tuple[str, ...] | None, option: str) -> list[float]:
-    """Convert the strings of a :class:`VariadicOption` to floats, naming the option on error."""
+    """Convert the strings of a :class:`VariadicOption` to finite floats, naming the option on
+    error."""
     out: list[float] = []
     for v in values or ():
         try:
-            out.append(float(v))
+            number = float(v)
         except ValueError as exc:
             raise click.BadParameter(f"{v!r} is not a number", param_hint=option) from exc
+        if not math.isfinite(number):
+            raise click.BadParameter(f"{v!r} is not a finite number", param_hint=option)
+        out.append(number)
     return out

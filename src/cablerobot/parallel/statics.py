@@ -261,6 +261,9 @@ def _finish(
     tol = _bound_tol(lo, hi)
     inside = np.all((t >= lo - tol) & (t <= hi + tol), axis=-1)
     good = ok & inside & (residual <= EQUILIBRIUM_TOLERANCE)
+    # Round-off may leave a bound crossed by ~1e-12 N: report tensions within the bounds.
+    t = np.clip(t, lo, hi)
+    residual = np.linalg.norm(np.einsum("...ij,...j->...i", mat, t) + w, axis=-1)
     t = np.where(good[..., None], t, np.nan)
     residual = np.where(good, residual, np.nan)
     return TensionDistribution(t, np.asarray(good, dtype=bool), residual, method)
@@ -288,6 +291,10 @@ def _finish_single(
             res = float(np.sqrt(err @ err))
         tol = _bound_tol(lo, hi)
         if res <= EQUILIBRIUM_TOLERANCE and (t >= lo - tol).all() and (t <= hi + tol).all():
+            # Round-off may leave a bound crossed by ~1e-12 N: report tensions within the bounds.
+            t = np.clip(t, lo, hi)
+            err = mat @ t + w
+            res = float(np.sqrt(err @ err))
             return TensionDistribution(t, np.array(True), np.array(res), method)
     return TensionDistribution(np.full(m, np.nan), np.array(False), np.array(np.nan), method)
 
