@@ -231,3 +231,111 @@ def test_robot_file_errors_reach_the_user_as_one_line(tmp_path):
     code, _out, err = run("info", str(bad))
     assert code == 2 and err.count("\n") == 1
     assert "rod.youngs_modulus" in err and "disks: missing required key" in err
+
+
+CABLES = ["cc", "cables", "--phi", "0", "--length", "0.2", "--radius", "0.01", "--angles"]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["cc", "statics", "bousbia-cdcr", "--tensions", "nan", "0", "0"],
+        ["cc", "statics", "bousbia-cdcr", "--tensions", "1", "inf", "0"],
+        ["cc", "statics", "bousbia-cdcr", "--tensions", "1", "0", "0", "--mu", "nan"],
+        ["cc", "cycle", "bousbia-cdcr", "--max-tension", "nan"],
+        ["cc", "cycle", "bousbia-cdcr", "--max-tension", "inf"],
+        ["cc", "cycle", "bousbia-cdcr", "--max-tension", "6", "--mu", "inf"],
+        ["cc", "cosserat", "bousbia-cdcr", "--tensions", "nan", "0", "0"],
+        [
+            "cc",
+            "cosserat",
+            "bousbia-cdcr",
+            "--tensions",
+            "1",
+            "0",
+            "0",
+            "--tip-force",
+            "0",
+            "0",
+            "inf",
+        ],
+        [
+            "cc",
+            "cosserat",
+            "bousbia-cdcr",
+            "--tensions",
+            "1",
+            "0",
+            "0",
+            "--tip-moment",
+            "nan",
+            "0",
+            "0",
+        ],
+        ["cc", "fk", "--kappa", "nan", "--phi", "0", "--length", "0.2"],
+        ["cc", "fk", "--kappa", "1", "--phi", "inf", "--length", "0.2"],
+        ["cc", "fk", "--kappa", "1", "--phi", "0", "--length", "nan"],
+        ["cc", "ik", "--point", "0.1", "0", "nan"],
+        ["cc", "ik", "--point", "inf", "0", "0.2"],
+        ["cc", "ik", "--point", "0.1", "0", "0.2", "--length", "nan"],
+        [*CABLES, "0", "nan", "4", "--kappa", "3"],
+        [
+            "cc",
+            "cables",
+            "--kappa",
+            "3",
+            "--phi",
+            "0",
+            "--length",
+            "0.2",
+            "--radius",
+            "nan",
+            "--angles",
+            "0",
+            "2",
+            "4",
+        ],
+        # a cable at or beyond the centre of curvature: |κ| d ≥ 1 (review item 7)
+        [*CABLES, "0", "2", "4", "--kappa", "200"],
+        [*CABLES, "0", "2", "4", "--kappa", "-100"],
+        # zero arc length gives zero cable lengths
+        [
+            "cc",
+            "cables",
+            "--kappa",
+            "3",
+            "--phi",
+            "0",
+            "--length",
+            "0",
+            "--radius",
+            "0.01",
+            "--angles",
+            "0",
+            "2",
+            "4",
+        ],
+        # typed output angles stay radians: ik has no --degrees
+        ["cc", "ik", "--point", "0.1", "0", "0.3", "--degrees"],
+    ],
+)
+def test_bad_input_is_one_error_line_exit_2(args):
+    code, out, err = run(*args)
+    assert code == 2, (args, out, err)
+    assert out == ""
+    assert err.startswith("error: ") and err.count("\n") == 1, err
+    assert "Traceback" not in err
+
+
+def test_cables_near_the_centre_of_curvature_are_positive():
+    """Just inside |κ| d < 1 every length is > 0; the cable nearest the centre is the shortest."""
+    doc = run_json(*CABLES, "0", "2.0943951023931953", "4.1887902047863905", "--kappa", "99.9")
+    lengths = np.array(doc["lengths"])
+    assert np.all(lengths > 0.0) and int(np.argmin(lengths)) == 0
+    assert lengths[0] == pytest.approx(0.2 * (1 - 0.999), rel=1e-9)
+
+
+def test_ik_prints_radians():
+    code, out, _ = run("cc", "ik", "--point", "0.1", "0", "0.1")
+    assert code == 0
+    assert "theta: 1.57079633 rad" in out and "phi: 0 rad" in out

@@ -131,3 +131,18 @@ def test_two_sections_match_piecewise_constant_curvature():
     frames = robot.section_frames(k[[0, -1]], p[[0, -1]])
     np.testing.assert_allclose(sol.tip_position, frames.position[-1], atol=1e-8)
     np.testing.assert_allclose(sol.positions[100], frames.position[0], atol=1e-8)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -1.0])
+def test_bad_loads_raise_one_line_errors_before_shooting(bad):
+    """NaN passes a ``< 0`` check; finiteness is checked first, and no scipy message leaks."""
+    from cablerobot.continuum.errors import ContinuumError
+
+    with pytest.raises(ContinuumError, match="tensions") as info:
+        ROBOT.cosserat([bad, 0.0, 0.0])
+    assert "\n" not in str(info.value)
+    if math.isfinite(bad):
+        return
+    for kwargs in ({"tip_force": [0.0, bad, 0.0]}, {"tip_moment": [bad, 0.0, 0.0]}):
+        with pytest.raises(ContinuumError, match="tip_"):
+            ROBOT.cosserat([1.0, 0.0, 0.0], **kwargs)

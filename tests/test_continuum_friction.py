@@ -135,3 +135,21 @@ def test_statics_batches_and_checks_inputs(rng):
         ROBOT.statics([-1.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="motion"):
         ROBOT.statics([1.0, 0.0, 0.0], motion=0.5)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -1.0])
+def test_bad_tensions_and_mu_raise_one_line_cablerobot_errors(bad):
+    from cablerobot.continuum.errors import ContinuumError
+
+    for call in (
+        lambda: ROBOT.statics([bad, 0.0, 0.0]),
+        lambda: ROBOT.statics([1.0, 0.0, 0.0], friction_coefficient=bad),
+        lambda: friction.quasi_static_path(
+            ROBOT, [[0.0, 0, 0], [bad, 0, 0]], friction_coefficient=0.3
+        ),
+        lambda: friction.quasi_static_path(ROBOT, [[1.0, 0, 0]], friction_coefficient=bad),
+    ):
+        with pytest.raises(ContinuumError) as info:
+            call()
+        assert "\n" not in str(info.value)
+        assert "tensions" in str(info.value) or "friction_coefficient" in str(info.value)

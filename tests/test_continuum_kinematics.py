@@ -211,3 +211,37 @@ def test_series_branch_is_exact_across_the_switch():
     )
     np.testing.assert_allclose(frame.position[:, 2], s * np.sin(theta) / theta, rtol=5e-16)
     np.testing.assert_allclose(frame.rotation[:, 0, 2], np.sin(theta), rtol=2e-15)
+
+
+def test_cable_lengths_need_the_cables_inside_the_centre_of_curvature(rng):
+    """|κ| d < 1 for every cable (else a cable lies at or beyond the bend's centre), and every
+    returned length is > 0 — over random bends up to the limit, both routings."""
+    from cablerobot.continuum.errors import ContinuumError
+    from cablerobot.errors import CableRobotError
+
+    beta = np.array([0.0, 2.0, 4.0])
+    d = 0.01
+    kappa = rng.uniform(-0.999, 0.999, 500) / d
+    phi = rng.uniform(-math.pi, math.pi, 500)
+    s = rng.uniform(0.01, 0.3, 500)
+    for disks in (None, 1, 10):
+        ok = (np.abs(kappa) * s / (2 * (disks or 1)) < math.pi) | (disks is None)
+        ell = cc.cable_lengths(kappa[ok], phi[ok], s[ok], radius=d, angles=beta, disks=disks)
+        assert np.all(ell > 0.0)
+    for k in (100.0, -100.0, 250.0):
+        with pytest.raises(ContinuumError, match=r"\|kappa\| d < 1") as info:
+            cc.cable_lengths([1.0, k], 0.3, 0.2, radius=d, angles=beta)
+        assert isinstance(info.value, CableRobotError) and "\n" not in str(info.value)
+    with pytest.raises(ContinuumError, match="arc lengths > 0"):
+        cc.cable_lengths(1.0, 0.0, 0.0, radius=d, angles=beta)
+    with pytest.raises(ContinuumError, match="lengths > 0"):  # a unit bent by more than 2π
+        cc.cable_lengths(40.0, 0.0, 0.2, radius=d, angles=beta, disks=1)
+    for bad in (math.nan, math.inf):
+        with pytest.raises(ContinuumError, match="finite"):
+            cc.cable_lengths(bad, 0.0, 0.2, radius=d, angles=beta)
+        with pytest.raises(ContinuumError, match="point: expected finite"):
+            cc.inverse_point([0.1, bad, 0.2])
+        with pytest.raises(ContinuumError, match="angles"):
+            cc.cable_lengths(1.0, 0.0, 0.2, radius=d, angles=[0.0, bad, 4.0])
+        with pytest.raises(ContinuumError, match="lengths"):
+            cc.arc_from_cable_lengths([0.2, bad, 0.2], radius=d, angles=beta)

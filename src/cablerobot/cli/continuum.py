@@ -10,11 +10,12 @@ Metres, radians (``--degrees`` switches the typed angles), newtons; ``--json`` p
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import click
 import numpy as np
 
-from cablerobot.cli.common import degrees_option, echo_json, json_option
+from cablerobot.cli.common import echo_json, json_option
 from cablerobot.cli.varargs import VariadicOption, parse_floats
 from cablerobot.continuum import kinematics
 from cablerobot.continuum.robot import ContinuumRobot
@@ -38,6 +39,60 @@ def _angle(value: float, degrees: bool) -> float:
     return math.radians(value) if degrees else value
 
 
+#: ``--degrees`` of the commands that take typed angles (φ, β); outputs stay in radians.
+degrees_option = click.option(
+    "--degrees",
+    is_flag=True,
+    help="Read the typed angles (--phi, --angles) in degrees; outputs stay in radians.",
+)
+
+
+class FiniteFloat(click.ParamType[float]):
+    """A float that must be finite (``nan`` and ``inf`` are refused), optionally bounded below.
+
+    Parameters
+    ----------
+    minimum : float, optional
+        Smallest accepted value.
+    open_minimum : bool
+        Refuse the minimum itself (``value > minimum``).
+    """
+
+    name = "float"
+
+    def __init__(self, minimum: float | None = None, *, open_minimum: bool = False) -> None:
+        self.minimum = minimum
+        self.open_minimum = open_minimum
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> float:
+        """Parse ``value``; fail with one message naming it and the expectation."""
+        try:
+            out = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(out):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        if self.minimum is not None and (
+            out < self.minimum or (self.open_minimum and out == self.minimum)
+        ):
+            op = ">" if self.open_minimum else ">="
+            self.fail(f"{out:g} is not {op} {self.minimum:g}", param, ctx)
+        return out
+
+
+def _finite_floats(values: tuple[str, ...], option: str) -> np.ndarray:
+    """The floats of a variadic option, refusing ``nan`` and ``inf`` (naming the option)."""
+    out = np.array(parse_floats(values, option), dtype=np.float64)
+    bad = ~np.isfinite(out)
+    if np.any(bad):
+        raise click.BadParameter(
+            f"{values[int(np.argmax(bad))]!r} is not a finite number", param_hint=option
+        )
+    return out
+
+
 @click.group()
 def cc() -> None:
     """Cable-driven continuum robots: constant-curvature kinematics, statics, Cosserat rod."""
@@ -47,60 +102,68 @@ def cc() -> None:
 @click.option(
     "--point",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     required=True,
     metavar="X Y Z",
     help="Tip position in the section's base frame (m).",
 )
 @click.option(
     "--length",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     default=None,
     help="Backbone length L (m): also check that an inextensible backbone reaches the point.",
 )
 @click.option(
     "--tolerance",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     default=kinematics.REACH_TOLERANCE,
     show_default=True,
     help="Largest accepted |s − L| (m) with --length.",
 )
-@degrees_option
 @json_option
 def ik(
     point: tuple[float, float, float],
     length: float | None,
     tolerance: float,
-    degrees: bool,
     as_json: bool,
 ) -> None:
-    """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4)."""
+    """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4).
+
+    θ and φ are printed in radians (no angle is typed, so there is no --degrees)."""
     if length is None:
         arc = kinematics.inverse_point(np.array(point))
     else:
         arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
     theta, phi = float(arc.theta), float(arc.phi)
-    if degrees:
-        theta, phi = math.degrees(theta), math.degrees(phi)
     if as_json:
         echo_json({"kappa": arc.kappa, "theta": theta, "phi": phi, "arc_length": arc.arc_length})
         return
-    unit = "deg" if degrees else "rad"
     click.echo(f"kappa: {float(arc.kappa):.9g} 1/m")
-    click.echo(f"theta: {theta:.9g} {unit}")
-    click.echo(f"phi: {phi:.9g} {unit}")
+    click.echo(f"theta: {theta:.9g} rad")
+    click.echo(f"phi: {phi:.9g} rad")
     click.echo(f"arc_length: {float(arc.arc_length):.9g} m")
 
 
-_kappa_option = click.option("--kappa", type=float, required=True, help="Curvature κ (1/m).")
+_kappa_option = click.option(
+    "--kappa", type=FiniteFloat(), required=True, help="Curvature κ (1/m)."
+)
 _phi_option = click.option(
-    "--phi", type=float, required=True, help="Bending-plane angle φ (rad, or deg with --degrees)."
+    "--phi",
+    type=FiniteFloat(),
+    required=True,
+    help="Bending-plane angle φ (rad, or deg with --degrees).",
 )
 _length_option = click.option(
     "--length",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     required=True,
     help="Arc length s (m).",
+)
+_cable_length_option = click.option(
+    "--length",
+    type=FiniteFloat(0.0, open_minimum=True),
+    required=True,
+    help="Arc length s (m), > 0.",
 )
 
 
@@ -125,10 +188,10 @@ def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) ->
 @cc.command("cables")
 @_kappa_option
 @_phi_option
-@_length_option
+@_cable_length_option
 @click.option(
     "--radius",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     required=True,
     help="Distance d of the cables from the backbone (m).",
 )
@@ -157,8 +220,10 @@ def cables(
     degrees: bool,
     as_json: bool,
 ) -> None:
-    """Cable lengths over a constant-curvature section (continuous or discrete-disk routing)."""
-    beta = np.array([_angle(b, degrees) for b in parse_floats(angles, "--angles")])
+    """Cable lengths over a constant-curvature section (continuous or discrete-disk routing).
+
+    Needs |κ| d < 1: a cable at or beyond the centre of curvature of the bend is refused."""
+    beta = np.array([_angle(b, degrees) for b in _finite_floats(angles, "--angles")])
     lengths = kinematics.cable_lengths(
         kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
     )
@@ -181,7 +246,7 @@ _tensions_option = click.option(
 
 
 def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
-    t = np.array(parse_floats(values, "--tensions"))
+    t = _finite_floats(values, "--tensions")
     if t.size != robot.num_cables:
         raise click.BadParameter(
             f"got {t.size} tensions; {robot.name} has {robot.num_cables} cables",
@@ -199,7 +264,7 @@ def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
 @_tensions_option
 @click.option(
     "--mu",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     default=None,
     help="Friction coefficient; default the robot's (0: frictionless).",
 )
@@ -251,7 +316,7 @@ def statics(
 )
 @click.option(
     "--max-tension",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     required=True,
     help="Largest base tension of the cycle (N).",
 )
@@ -264,7 +329,7 @@ def statics(
 )
 @click.option(
     "--mu",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     default=None,
     help="Friction coefficient; default the robot's.",
 )
@@ -319,7 +384,7 @@ def cycle(
 @click.option(
     "--tip-force",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     default=(0.0, 0.0, 0.0),
     metavar="FX FY FZ",
     help="External force on the tip, base frame (N).",
@@ -327,7 +392,7 @@ def cycle(
 @click.option(
     "--tip-moment",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     default=(0.0, 0.0, 0.0),
     metavar="MX MY MZ",
     help="External moment on the tip, base frame (N·m).",

@@ -39,7 +39,8 @@ from numpy.typing import ArrayLike
 from scipy.optimize import root
 
 from cablerobot.continuum import _rod_kernel
-from cablerobot.errors import ConvergenceError
+from cablerobot.continuum.errors import ContinuumError, require_finite
+from cablerobot.errors import ConvergenceError, ShapeError
 from cablerobot.spatial import FloatArray, as_float_array
 
 if TYPE_CHECKING:
@@ -278,7 +279,8 @@ def _shoot(
 
     sol = root(fun, x0, jac=jac, method="hybr", options={"xtol": 1e-14})
     evaluations = int(sol.nfev) + int(getattr(sol, "njev", 0))
-    return np.asarray(sol.x, dtype=np.float64), evaluations, str(sol.message)
+    message = " ".join(str(sol.message).split())  # scipy's messages span lines
+    return np.asarray(sol.x, dtype=np.float64), evaluations, message
 
 
 def _converged(
@@ -329,18 +331,29 @@ def solve(
 
     Raises
     ------
+    ContinuumError
+        If a tension is negative or an input is not finite.
     ConvergenceError
         If the root finder stops with a residual above ``tolerance``.
     """
     tau = as_float_array(tensions, "tensions", (rod.tendon_offsets.shape[0],))
-    if tau.ndim != 1 or np.any(tau < 0.0):
-        raise ValueError("tensions must be a (m,) array of values >= 0 N")
+    if tau.ndim != 1:
+        raise ShapeError(f"Expected `tensions` to have shape (m,), got {tau.shape}")
+    require_finite("tensions", tau, "N")
+    if np.any(tau < 0.0):
+        raise ContinuumError(
+            f"tensions: expected values >= 0 N (cables only pull), got {float(tau.min()):g}"
+        )
     force = as_float_array(tip_force, "tip_force", (3,))
     moment = as_float_array(tip_moment, "tip_moment", (3,))
+    require_finite("tip_force", force, "N")
+    require_finite("tip_moment", moment, "N·m")
     nsec = len(rod.section_lengths)
     per = (steps,) * nsec if isinstance(steps, int) else tuple(steps)
     if len(per) != nsec or min(per) < 1:
-        raise ValueError(f"steps must be >= 1 per section ({nsec} sections), got {steps}")
+        raise ContinuumError(
+            f"steps: expected an integer >= 1 per section ({nsec} sections), got {steps}"
+        )
     x0 = constant_curvature_guess(rod, tau) if guess is None else np.asarray(guess, float)
     x, evaluations, message = _shoot(rod, tau, per, force, moment, x0)
     if not _converged(rod, tau, per, force, moment, x, tolerance) and guess is not None:

@@ -29,6 +29,7 @@ and ``(..., N)``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -36,7 +37,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.continuum import kinematics
-from cablerobot.errors import ConvergenceError
+from cablerobot.continuum.errors import ContinuumError, require_finite
+from cablerobot.errors import ConvergenceError, ShapeError
 from cablerobot.spatial import FloatArray, as_float_array
 
 if TYPE_CHECKING:
@@ -242,9 +244,19 @@ def _result(
 
 def _check_tensions(robot: ContinuumRobot, tensions: ArrayLike) -> FloatArray:
     base = as_float_array(tensions, "tensions", (robot.num_cables,))
-    if np.any(base < 0.0) or not np.all(np.isfinite(base)):
-        raise ValueError("cable tensions must be finite and >= 0 N (cables only pull)")
+    require_finite("tensions", base, "N")
+    if np.any(base < 0.0):
+        raise ContinuumError(
+            f"tensions: expected values >= 0 N (cables only pull), got {float(base.min()):g}"
+        )
     return base
+
+
+def _check_mu(friction_coefficient: float) -> None:
+    if not math.isfinite(friction_coefficient) or friction_coefficient < 0.0:
+        raise ContinuumError(
+            f"friction_coefficient: expected a finite value >= 0, got {friction_coefficient}"
+        )
 
 
 def solve_statics(
@@ -272,12 +284,14 @@ def solve_statics(
     -------
     UnitStatics
     """
-    if friction_coefficient < 0.0:
-        raise ValueError(f"friction_coefficient must be >= 0, got {friction_coefficient}")
+    _check_mu(friction_coefficient)
     base = _check_tensions(robot, tensions)
     mot = np.broadcast_to(np.asarray(motion, dtype=np.float64), base.shape)
     if not np.all(np.isin(mot, (PULLING, RELEASING))):
-        raise ValueError("motion must be +1 (pulling) or -1 (releasing) for every cable")
+        raise ContinuumError(
+            f"motion: expected +1 (pulling) or -1 (releasing) for every cable, got "
+            f"{np.unique(mot).tolist()}"
+        )
     t, k, p, turns = _march(robot, base, friction_coefficient, "slide", mot, None)
     return _result(robot, base, t, k, p, turns)
 
@@ -312,11 +326,10 @@ def quasi_static_path(
     UnitStatics
         With leading axis K.
     """
-    if friction_coefficient < 0.0:
-        raise ValueError(f"friction_coefficient must be >= 0, got {friction_coefficient}")
+    _check_mu(friction_coefficient)
     history = _check_tensions(robot, tensions)
     if history.ndim != 2:
-        raise ValueError(f"Expected `tensions` to have shape (K, m), got {history.shape}")
+        raise ShapeError(f"Expected `tensions` to have shape (K, m), got {history.shape}")
     shape = (robot.num_cables, robot.num_units)
     prev = (
         np.zeros(shape)
@@ -324,7 +337,7 @@ def quasi_static_path(
         else as_float_array(initial_unit_tensions, "initial_unit_tensions", shape[1:])
     )
     if prev.shape != shape:
-        raise ValueError(f"Expected `initial_unit_tensions` of shape {shape}, got {prev.shape}")
+        raise ShapeError(f"Expected `initial_unit_tensions` of shape {shape}, got {prev.shape}")
     out_t, out_k, out_p, out_turn = [], [], [], []
     no_motion = np.zeros(robot.num_cables)
     for base in history:

@@ -33,7 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from cablerobot.errors import CableRobotError, ShapeError
+from cablerobot.continuum.errors import ContinuumError, require_finite
+from cablerobot.errors import ShapeError
 from cablerobot.spatial import FloatArray, as_float_array
 
 #: Default tolerance (m) on ``|s − L|`` when checking that a tip point is reachable by an
@@ -46,7 +47,7 @@ CHUNK = 4096
 SMALL = 1e-4
 
 
-class UnreachableError(CableRobotError, ValueError):
+class UnreachableError(ContinuumError):
     """A tip point or a set of cable lengths that no constant-curvature arc produces."""
 
 
@@ -198,7 +199,7 @@ def arc_points(kappa: ArrayLike, phi: ArrayLike, length: ArrayLike, samples: int
         Backbone points in the section's base frame (m).
     """
     if samples < 2:
-        raise ValueError(f"samples must be >= 2, got {samples}")
+        raise ContinuumError(f"samples: expected an integer >= 2, got {samples}")
     k, p, s = _broadcast(kappa, phi, length)
     frac = np.linspace(0.0, 1.0, samples)
     frame = arc_frame(k[..., None], p[..., None], s[..., None] * frac)
@@ -276,6 +277,7 @@ def inverse_point(point: ArrayLike) -> ArcParameters:
         If a point is the base or on the negative z axis.
     """
     pt = as_float_array(point, "point", (3,))
+    require_finite("point", pt, "m")
     x, y, z = pt[..., 0], pt[..., 1], pt[..., 2]
     r = np.hypot(x, y)
     rho2 = x * x + y * y + z * z
@@ -338,10 +340,14 @@ def _cable_inputs(
     if beta.ndim != 1 or beta.size == 0:
         raise ShapeError(f"Expected `angles` to have shape (m,), got {beta.shape}")
     d = np.broadcast_to(np.asarray(radius, dtype=np.float64), beta.shape)
-    if np.any(d <= 0.0) or not np.all(np.isfinite(d)):
-        raise ValueError(f"cable radius must be finite and > 0, got {np.asarray(radius).tolist()}")
+    if not np.all(np.isfinite(d)) or np.any(d <= 0.0):
+        raise ContinuumError(
+            f"radius: expected finite cable distances > 0 m, got {np.asarray(radius).tolist()}"
+        )
+    if not np.all(np.isfinite(beta)):
+        raise ContinuumError(f"angles: expected finite cable angles (rad), got {beta.tolist()}")
     if disks is not None and disks < 1:
-        raise ValueError(f"disks must be >= 1 (the number of units), got {disks}")
+        raise ContinuumError(f"disks: expected the number of units, >= 1, got {disks}")
     return d, beta
 
 
@@ -371,17 +377,42 @@ def cable_lengths(
     Returns
     -------
     ndarray, shape (..., m)
-        Cable lengths between the base disk and the section's last disk (m).
+        Cable lengths between the base disk and the section's last disk (m), all > 0.
+
+    Raises
+    ------
+    ContinuumError
+        If an input is not finite, an arc length is ≤ 0, ``|κ| d_i ≥ 1`` for a cable (it would
+        lie at or beyond the centre of curvature) or a length comes out ≤ 0.
     """
     d, beta = _cable_inputs(radius, angles, disks)
     k, p, s = _broadcast(kappa, phi, length)
+    for name, value, unit in (("kappa", k, "1/m"), ("phi", p, "rad"), ("length", s, "m")):
+        require_finite(name, value, unit)
+    reach = np.abs(k)[..., None] * d
+    if np.any(reach >= 1.0):
+        idx = np.unravel_index(int(np.argmax(reach)), reach.shape)
+        raise ContinuumError(
+            f"kappa: |kappa| d = {float(reach[idx]):.6g} for kappa = {float(k[idx[:-1]]):.6g} 1/m "
+            f"and cable radius d = {float(d[idx[-1]]):.6g} m; expected |kappa| d < 1 (a cable at "
+            "or beyond the centre of curvature of the bend is not physical)"
+        )
+    if np.any(s <= 0.0):
+        raise ContinuumError(
+            f"length: expected arc lengths > 0 m, got {float(s.reshape(-1)[np.argmin(s)]):.6g}"
+        )
     k, p, s = k[..., None], p[..., None], s[..., None]
     offset = 1.0 - k * d * np.cos(beta - p)
     if disks is None:
         out: FloatArray = s * offset
-        return out
-    theta = k * s
-    return s * _sinc(theta / (2.0 * disks)) * offset
+    else:
+        out = s * _sinc(k * s / (2.0 * disks)) * offset
+    if np.any(out <= 0.0):
+        raise ContinuumError(
+            f"kappa: the bend gives a cable length of {float(out.min()):.6g} m; expected lengths "
+            f"> 0 m (with {disks} disks a unit cannot bend by 2π or more)"
+        )
+    return out
 
 
 def arc_from_cable_lengths(
@@ -422,10 +453,11 @@ def arc_from_cable_lengths(
     d, beta = _cable_inputs(radius, angles, disks)
     m = beta.size
     ell = as_float_array(lengths, "lengths", (m,))
+    require_finite("lengths", ell, "m")
     design = np.stack([np.ones(m), -d * np.cos(beta), -d * np.sin(beta)], axis=1)
     if m < 3 or np.linalg.matrix_rank(design) < 3:
-        raise ValueError(
-            f"cable angles {beta.tolist()} do not determine the arc: expected at least three "
+        raise ContinuumError(
+            f"angles: cable angles {beta.tolist()} do not determine the arc: expected at least three "
             "cables not all in one plane through the backbone"
         )
     pinv = np.linalg.pinv(design)
@@ -454,7 +486,13 @@ def arc_from_cable_lengths(
         arc_length = c / _sinc(half)
     kappa = theta / np.where(arc_length > 0.0, arc_length, np.inf)
     if np.any(arc_length <= 0.0):
-        raise UnreachableError("cable lengths give a non-positive arc length")
+        raise UnreachableError("lengths: the cable lengths give a non-positive arc length")
+    if np.any(kappa * d.max() >= 1.0):
+        raise UnreachableError(
+            f"lengths: the cable lengths give a curvature of {float(kappa.max()):.6g} 1/m, which "
+            f"puts a cable at {float(d.max()):.6g} m at or beyond the centre of curvature "
+            "(expected kappa d < 1)"
+        )
     return ArcParameters(kappa, theta, phi, arc_length)
 
 

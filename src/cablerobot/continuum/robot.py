@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.continuum import kinematics
+from cablerobot.continuum.errors import ContinuumError
 from cablerobot.spatial import FloatArray, frozen_array
 
 if TYPE_CHECKING:
@@ -269,7 +270,7 @@ class ContinuumRobot:
             Lengths (m).
         """
         if routing not in ("disks", "continuous"):
-            raise ValueError(f"routing must be 'disks' or 'continuous', got {routing!r}")
+            raise ContinuumError(f"routing: expected 'disks' or 'continuous', got {routing!r}")
         k = np.asarray(kappa, dtype=np.float64)
         p = np.asarray(phi, dtype=np.float64)
         per_section = []
@@ -317,21 +318,21 @@ class ContinuumRobot:
 
         Raises
         ------
-        ValueError
+        ContinuumError
             If a section has fewer than three cables attached on it.
         UnreachableError
             If the lengths are inconsistent with piecewise constant curvature.
         """
         if routing not in ("disks", "continuous"):
-            raise ValueError(f"routing must be 'disks' or 'continuous', got {routing!r}")
+            raise ContinuumError(f"routing: expected 'disks' or 'continuous', got {routing!r}")
         remaining = np.array(lengths, dtype=np.float64)
         ends = np.array([c.section for c in self.cables])
         parts: list[kinematics.ArcParameters] = []
         for j, sec in enumerate(self.sections):
             mine = np.nonzero(ends == j)[0]
             if mine.size < 3:
-                raise ValueError(
-                    f"section {sec.name!r} has {mine.size} cable(s) attached on it; its arc "
+                raise ContinuumError(
+                    f"lengths: section {sec.name!r} has {mine.size} cable(s) attached on it; its arc "
                     "needs at least three"
                 )
             disks = sec.units if routing == "disks" else None
