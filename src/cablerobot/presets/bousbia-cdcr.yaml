@@ -6,8 +6,9 @@ kind: continuum
 name: bousbia-cdcr
 description: >
   Bousbia et al. (ICEE 2022) single-section CDCR: nylon (PA12) rod, 3D-printed PLA disks, three
-  Dyneema cables at 120 degrees. Dimensions chosen by cablerobot (the study gives none): 0.5 m long,
-  25 units of 20 mm, 4 mm rod, 40 mm disks, cables at 15 mm, mu = 0.3.
+  Dyneema cables at 120 degrees. Dimensions are our choice (the study gives none): 0.5 m long
+  (picked so the friction effect is of the study's order), 25 units of 20 mm, 4 mm rod, 40 mm
+  disks, cables at 15 mm, mu = 0.3.
 
 rod:
   # PA12 nylon rod: E ~ 1.6-1.8 GPa (extruded PA12 data sheets), nu ~ 0.4. A nylon rod is the
@@ -27,11 +28,13 @@ disks:
 
 sections:
   # One section (the study's "single section CDCR"), 25 units of 20 mm = 0.5 m: the 20 mm disk
-  # pitch of the 0.2 m, 10-disk reference of REFERENCE.md section 4, but 2.5 times longer. The
-  # friction effect grows with the robot's length (the cables turn by the whole bending angle at
-  # the holes and the distal units see the lowest tension): with 0.2 m it is ~ 10 mm, the study
-  # reports up to 150 mm. With 0.5 m and mu = 0.3, pulling cable 1 until the frictionless robot
-  # bends by 180 degrees moves the tip by up to ~ 148 mm (`cablerobot reproduce continuum`).
+  # pitch of the 0.2 m, 10-disk reference of REFERENCE.md section 4, but 2.5 times longer.
+  # The length is OUR CHOICE, picked so that the friction effect is of the study's order (it
+  # reports up to 150 mm); the effect grows with the length (the cables turn by the whole bending
+  # angle at the holes and the distal units see the lowest tension). `cablerobot reproduce
+  # continuum`, pulling cable 1 until the frictionless robot bends by 180 degrees and releasing
+  # it, mu = 0.3: 148 mm with this 0.5 m robot, 59 mm with the 0.2 m section of REFERENCE.md
+  # section 4 (which moves its tip by 11.6 mm pulling at 6 N, the ~ 10 mm figure there).
   - name: "1"
     units: 25
     unit_length: 0.020
