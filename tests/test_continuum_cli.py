@@ -381,6 +381,10 @@ CABLES = ["cc", "cables", "--phi", "0", "--length", "0.2", "--radius", "0.01", "
             "2",
             "4",
         ],
+        # finite inputs whose results overflow double precision
+        ["cc", "ik", "--point", "1e300", "1e300", "1e300"],
+        ["cc", "fk", "--kappa", "1e300", "--phi", "0", "--length", "1e10"],
+        ["cc", "statics", "bousbia-cdcr", "--tensions", "1", "0", "0", "--mu", "1e10"],
         # typed output angles stay radians: ik has no --degrees
         ["cc", "ik", "--point", "0.1", "0", "0.3", "--degrees"],
     ],

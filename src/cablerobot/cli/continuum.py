@@ -18,6 +18,7 @@ import numpy as np
 from cablerobot.cli.common import echo_json, json_option
 from cablerobot.cli.varargs import VariadicOption, parse_floats
 from cablerobot.continuum import kinematics
+from cablerobot.continuum.errors import ContinuumError
 from cablerobot.continuum.robot import ContinuumRobot
 from cablerobot.errors import RobotFileError
 from cablerobot.robotfile import load_robot
@@ -82,6 +83,15 @@ class FiniteFloat(click.ParamType[float]):
         return out
 
 
+def _finite_result(**values: Any) -> None:
+    """Refuse results that overflowed double precision (inputs finite but too large)."""
+    for name, value in values.items():
+        if not np.all(np.isfinite(np.asarray(value, dtype=np.float64))):
+            raise ContinuumError(
+                f"{name}: the result is not finite (the inputs are too large for double precision)"
+            )
+
+
 def _finite_floats(values: tuple[str, ...], option: str) -> np.ndarray:
     """The floats of a variadic option, refusing ``nan`` and ``inf`` (naming the option)."""
     out = np.array(parse_floats(values, option), dtype=np.float64)
@@ -130,10 +140,12 @@ def ik(
     """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4).
 
     θ and φ are printed in radians (no angle is typed, so there is no --degrees)."""
-    if length is None:
-        arc = kinematics.inverse_point(np.array(point))
-    else:
-        arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
+    with np.errstate(all="ignore"):
+        if length is None:
+            arc = kinematics.inverse_point(np.array(point))
+        else:
+            arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
+    _finite_result(kappa=arc.kappa, theta=arc.theta, phi=arc.phi, arc_length=arc.arc_length)
     theta, phi = float(arc.theta), float(arc.phi)
     if as_json:
         echo_json({"kappa": arc.kappa, "theta": theta, "phi": phi, "arc_length": arc.arc_length})
@@ -175,7 +187,9 @@ _cable_length_option = click.option(
 @json_option
 def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) -> None:
     """Forward constant-curvature kinematics: tip position and rotation of an arc."""
-    frame = kinematics.arc_frame(kappa, _angle(phi, degrees), length)
+    with np.errstate(all="ignore"):
+        frame = kinematics.arc_frame(kappa, _angle(phi, degrees), length)
+    _finite_result(tip=frame.position, rotation=frame.rotation)
     if as_json:
         echo_json({"tip": frame.position, "rotation": frame.rotation})
         return
@@ -224,9 +238,11 @@ def cables(
 
     Needs |κ| d < 1: a cable at or beyond the centre of curvature of the bend is refused."""
     beta = np.array([_angle(b, degrees) for b in _finite_floats(angles, "--angles")])
-    lengths = kinematics.cable_lengths(
-        kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
-    )
+    with np.errstate(all="ignore"):
+        lengths = kinematics.cable_lengths(
+            kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
+        )
+    _finite_result(lengths=lengths)
     if as_json:
         echo_json({"lengths": lengths})
         return
@@ -280,7 +296,9 @@ def statics(
     """Per-unit statics with capstan friction: tip and per-unit curvature for base tensions."""
     r = continuum_robot(robot)
     t = _tensions(r, tensions)
-    result = r.statics(t, motion=-1.0 if releasing else 1.0, friction_coefficient=mu)
+    with np.errstate(all="ignore"):
+        result = r.statics(t, motion=-1.0 if releasing else 1.0, friction_coefficient=mu)
+    _finite_result(tip=result.tip_position, kappa=result.kappa)
     used = r.friction_coefficient if mu is None else mu
     if as_json:
         echo_json(
@@ -350,8 +368,10 @@ def cycle(
     up = np.linspace(0.0, max_tension, steps + 1)
     history = np.zeros((2 * steps + 1, r.num_cables))
     history[:, cable - 1] = np.concatenate([up, up[-2::-1]])
-    path = friction.quasi_static_path(r, history, friction_coefficient=used)
-    free = friction.solve_statics(r, history, motion=1.0, friction_coefficient=0.0)
+    with np.errstate(all="ignore"):
+        path = friction.quasi_static_path(r, history, friction_coefficient=used)
+        free = friction.solve_statics(r, history, motion=1.0, friction_coefficient=0.0)
+    _finite_result(tip=path.tip_position, frictionless_tip=free.tip_position)
     gap = np.linalg.norm(path.tip_position - free.tip_position, axis=-1)
     if as_json:
         echo_json(
@@ -408,7 +428,9 @@ def cosserat_command(
     """Cosserat-rod statics (Rucker & Webster 2011, frictionless tendons) by shooting."""
     r = continuum_robot(robot)
     t = _tensions(r, tensions)
-    sol = r.cosserat(t, tip_force=tip_force, tip_moment=tip_moment)
+    with np.errstate(all="ignore"):
+        sol = r.cosserat(t, tip_force=tip_force, tip_moment=tip_moment)
+    _finite_result(tip=sol.tip_position, tendon_lengths=sol.tendon_lengths)
     if as_json:
         echo_json(
             {
