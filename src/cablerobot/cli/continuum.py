@@ -10,13 +10,15 @@ Metres, radians (``--degrees`` switches the typed angles), newtons; ``--json`` p
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import click
 import numpy as np
 
-from cablerobot.cli.common import degrees_option, echo_json, json_option
+from cablerobot.cli.common import echo_json, json_option
 from cablerobot.cli.varargs import VariadicOption, parse_floats
 from cablerobot.continuum import kinematics
+from cablerobot.continuum.errors import ContinuumError
 from cablerobot.continuum.robot import ContinuumRobot
 from cablerobot.errors import RobotFileError
 from cablerobot.robotfile import load_robot
@@ -38,6 +40,69 @@ def _angle(value: float, degrees: bool) -> float:
     return math.radians(value) if degrees else value
 
 
+#: ``--degrees`` of the commands that take typed angles (φ, β); outputs stay in radians.
+degrees_option = click.option(
+    "--degrees",
+    is_flag=True,
+    help="Read the typed angles (--phi, --angles) in degrees; outputs stay in radians.",
+)
+
+
+class FiniteFloat(click.ParamType[float]):
+    """A float that must be finite (``nan`` and ``inf`` are refused), optionally bounded below.
+
+    Parameters
+    ----------
+    minimum : float, optional
+        Smallest accepted value.
+    open_minimum : bool
+        Refuse the minimum itself (``value > minimum``).
+    """
+
+    name = "float"
+
+    def __init__(self, minimum: float | None = None, *, open_minimum: bool = False) -> None:
+        self.minimum = minimum
+        self.open_minimum = open_minimum
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> float:
+        """Parse ``value``; fail with one message naming it and the expectation."""
+        try:
+            out = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(out):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        if self.minimum is not None and (
+            out < self.minimum or (self.open_minimum and out == self.minimum)
+        ):
+            op = ">" if self.open_minimum else ">="
+            self.fail(f"{out:g} is not {op} {self.minimum:g}", param, ctx)
+        return out
+
+
+def _finite_result(**values: Any) -> None:
+    """Refuse results that overflowed double precision (inputs finite but too large)."""
+    for name, value in values.items():
+        if not np.all(np.isfinite(np.asarray(value, dtype=np.float64))):
+            raise ContinuumError(
+                f"{name}: the result is not finite (the inputs are too large for double precision)"
+            )
+
+
+def _finite_floats(values: tuple[str, ...], option: str) -> np.ndarray:
+    """The floats of a variadic option, refusing ``nan`` and ``inf`` (naming the option)."""
+    out = np.array(parse_floats(values, option), dtype=np.float64)
+    bad = ~np.isfinite(out)
+    if np.any(bad):
+        raise click.BadParameter(
+            f"{values[int(np.argmax(bad))]!r} is not a finite number", param_hint=option
+        )
+    return out
+
+
 @click.group()
 def cc() -> None:
     """Cable-driven continuum robots: constant-curvature kinematics, statics, Cosserat rod."""
@@ -47,60 +112,70 @@ def cc() -> None:
 @click.option(
     "--point",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     required=True,
     metavar="X Y Z",
     help="Tip position in the section's base frame (m).",
 )
 @click.option(
     "--length",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     default=None,
     help="Backbone length L (m): also check that an inextensible backbone reaches the point.",
 )
 @click.option(
     "--tolerance",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     default=kinematics.REACH_TOLERANCE,
     show_default=True,
     help="Largest accepted |s − L| (m) with --length.",
 )
-@degrees_option
 @json_option
 def ik(
     point: tuple[float, float, float],
     length: float | None,
     tolerance: float,
-    degrees: bool,
     as_json: bool,
 ) -> None:
-    """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4)."""
-    if length is None:
-        arc = kinematics.inverse_point(np.array(point))
-    else:
-        arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
+    """Inverse constant-curvature kinematics: the arc parameters of a tip point (eq. 2–4).
+
+    θ and φ are printed in radians (no angle is typed, so there is no --degrees)."""
+    with np.errstate(all="ignore"):
+        if length is None:
+            arc = kinematics.inverse_point(np.array(point))
+        else:
+            arc = kinematics.check_reachable(np.array(point), length, tolerance=tolerance)
+    _finite_result(kappa=arc.kappa, theta=arc.theta, phi=arc.phi, arc_length=arc.arc_length)
     theta, phi = float(arc.theta), float(arc.phi)
-    if degrees:
-        theta, phi = math.degrees(theta), math.degrees(phi)
     if as_json:
         echo_json({"kappa": arc.kappa, "theta": theta, "phi": phi, "arc_length": arc.arc_length})
         return
-    unit = "deg" if degrees else "rad"
     click.echo(f"kappa: {float(arc.kappa):.9g} 1/m")
-    click.echo(f"theta: {theta:.9g} {unit}")
-    click.echo(f"phi: {phi:.9g} {unit}")
+    click.echo(f"theta: {theta:.9g} rad")
+    click.echo(f"phi: {phi:.9g} rad")
     click.echo(f"arc_length: {float(arc.arc_length):.9g} m")
 
 
-_kappa_option = click.option("--kappa", type=float, required=True, help="Curvature κ (1/m).")
+_kappa_option = click.option(
+    "--kappa", type=FiniteFloat(), required=True, help="Curvature κ (1/m)."
+)
 _phi_option = click.option(
-    "--phi", type=float, required=True, help="Bending-plane angle φ (rad, or deg with --degrees)."
+    "--phi",
+    type=FiniteFloat(),
+    required=True,
+    help="Bending-plane angle φ (rad, or deg with --degrees).",
 )
 _length_option = click.option(
     "--length",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     required=True,
     help="Arc length s (m).",
+)
+_cable_length_option = click.option(
+    "--length",
+    type=FiniteFloat(0.0, open_minimum=True),
+    required=True,
+    help="Arc length s (m), > 0.",
 )
 
 
@@ -112,7 +187,9 @@ _length_option = click.option(
 @json_option
 def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) -> None:
     """Forward constant-curvature kinematics: tip position and rotation of an arc."""
-    frame = kinematics.arc_frame(kappa, _angle(phi, degrees), length)
+    with np.errstate(all="ignore"):
+        frame = kinematics.arc_frame(kappa, _angle(phi, degrees), length)
+    _finite_result(tip=frame.position, rotation=frame.rotation)
     if as_json:
         echo_json({"tip": frame.position, "rotation": frame.rotation})
         return
@@ -125,10 +202,10 @@ def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) ->
 @cc.command("cables")
 @_kappa_option
 @_phi_option
-@_length_option
+@_cable_length_option
 @click.option(
     "--radius",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     required=True,
     help="Distance d of the cables from the backbone (m).",
 )
@@ -157,11 +234,15 @@ def cables(
     degrees: bool,
     as_json: bool,
 ) -> None:
-    """Cable lengths over a constant-curvature section (continuous or discrete-disk routing)."""
-    beta = np.array([_angle(b, degrees) for b in parse_floats(angles, "--angles")])
-    lengths = kinematics.cable_lengths(
-        kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
-    )
+    """Cable lengths over a constant-curvature section (continuous or discrete-disk routing).
+
+    Needs |κ| d < 1: a cable at or beyond the centre of curvature of the bend is refused."""
+    beta = np.array([_angle(b, degrees) for b in _finite_floats(angles, "--angles")])
+    with np.errstate(all="ignore"):
+        lengths = kinematics.cable_lengths(
+            kappa, _angle(phi, degrees), length, radius=radius, angles=beta, disks=disks
+        )
+    _finite_result(lengths=lengths)
     if as_json:
         echo_json({"lengths": lengths})
         return
@@ -181,7 +262,7 @@ _tensions_option = click.option(
 
 
 def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
-    t = np.array(parse_floats(values, "--tensions"))
+    t = _finite_floats(values, "--tensions")
     if t.size != robot.num_cables:
         raise click.BadParameter(
             f"got {t.size} tensions; {robot.name} has {robot.num_cables} cables",
@@ -199,7 +280,7 @@ def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
 @_tensions_option
 @click.option(
     "--mu",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     default=None,
     help="Friction coefficient; default the robot's (0: frictionless).",
 )
@@ -215,7 +296,9 @@ def statics(
     """Per-unit statics with capstan friction: tip and per-unit curvature for base tensions."""
     r = continuum_robot(robot)
     t = _tensions(r, tensions)
-    result = r.statics(t, motion=-1.0 if releasing else 1.0, friction_coefficient=mu)
+    with np.errstate(all="ignore"):
+        result = r.statics(t, motion=-1.0 if releasing else 1.0, friction_coefficient=mu)
+    _finite_result(tip=result.tip_position, kappa=result.kappa)
     used = r.friction_coefficient if mu is None else mu
     if as_json:
         echo_json(
@@ -251,7 +334,7 @@ def statics(
 )
 @click.option(
     "--max-tension",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(0.0, open_minimum=True),
     required=True,
     help="Largest base tension of the cycle (N).",
 )
@@ -264,7 +347,7 @@ def statics(
 )
 @click.option(
     "--mu",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(0.0),
     default=None,
     help="Friction coefficient; default the robot's.",
 )
@@ -285,8 +368,10 @@ def cycle(
     up = np.linspace(0.0, max_tension, steps + 1)
     history = np.zeros((2 * steps + 1, r.num_cables))
     history[:, cable - 1] = np.concatenate([up, up[-2::-1]])
-    path = friction.quasi_static_path(r, history, friction_coefficient=used)
-    free = friction.solve_statics(r, history, motion=1.0, friction_coefficient=0.0)
+    with np.errstate(all="ignore"):
+        path = friction.quasi_static_path(r, history, friction_coefficient=used)
+        free = friction.solve_statics(r, history, motion=1.0, friction_coefficient=0.0)
+    _finite_result(tip=path.tip_position, frictionless_tip=free.tip_position)
     gap = np.linalg.norm(path.tip_position - free.tip_position, axis=-1)
     if as_json:
         echo_json(
@@ -319,7 +404,7 @@ def cycle(
 @click.option(
     "--tip-force",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     default=(0.0, 0.0, 0.0),
     metavar="FX FY FZ",
     help="External force on the tip, base frame (N).",
@@ -327,7 +412,7 @@ def cycle(
 @click.option(
     "--tip-moment",
     nargs=3,
-    type=float,
+    type=FiniteFloat(),
     default=(0.0, 0.0, 0.0),
     metavar="MX MY MZ",
     help="External moment on the tip, base frame (N·m).",
@@ -343,7 +428,9 @@ def cosserat_command(
     """Cosserat-rod statics (Rucker & Webster 2011, frictionless tendons) by shooting."""
     r = continuum_robot(robot)
     t = _tensions(r, tensions)
-    sol = r.cosserat(t, tip_force=tip_force, tip_moment=tip_moment)
+    with np.errstate(all="ignore"):
+        sol = r.cosserat(t, tip_force=tip_force, tip_moment=tip_moment)
+    _finite_result(tip=sol.tip_position, tendon_lengths=sol.tendon_lengths)
     if as_json:
         echo_json(
             {
