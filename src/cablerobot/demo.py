@@ -21,9 +21,10 @@ def _continuum(out: Path) -> Iterator[str]:
 
     m = run(out)
     yield (
-        f"continuum study: CC vs Cosserat {m['ikm_fkm']['position_max_mm']:.3g} mm, friction "
-        f"moves the tip by up to {m['friction']['trajectory_max_difference_mm']:.0f} mm "
-        f"(paper: 0.4 mm, 150 mm) → {out}/report.html, metrics.json"
+        f"continuum study: IKM/FKM tip position {m['ikm_fkm']['position_max_mm']:.3g} mm "
+        f"(paper 0.4 mm), constant curvature vs Cosserat {m['cc_vs_cosserat']['tip_max_mm']:.3g} mm, "
+        f"friction moves the tip by up to {m['friction']['trajectory_max_difference_mm']:.0f} mm "
+        f"(paper 150 mm) → {out}/report.html, metrics.json"
     )
 
 
@@ -35,9 +36,10 @@ def _caroca(out: Path) -> Iterator[str]:
     by = {(r["controller"], r["total_mass_kg"]): r for r in m["runs"]}
     pd, rt = by[("PD", 615.0)], by[("PDFFRT", 615.0)]
     t1 = m["table1"][-1]
+    true_cut = (1 - rt["z_rms_mm"] / pd["z_rms_mm"]) * 100
+    study_cut = (1 - rt["study_z_rms_mm"] / pd["study_z_rms_mm"]) * 100
     yield (
-        f"CAROCA study: at 615 kg PDFFRT cuts PD's RMS z error by "
-        f"{(1 - rt['study_z_rms_mm'] / pd['study_z_rms_mm']) * 100:.0f} % (study's measure; "
-        f"paper 91 %), estimated mass {t1['mean_kg']:.1f} kg (paper 587.0 kg) "
-        f"→ {out}/report.html, metrics.json"
+        f"CAROCA study: at 615 kg PDFFRT cuts PD's RMS z error by {true_cut:.0f} % against the "
+        f"true pose and {study_cut:.0f} % as the study measured it (paper 91 %); estimated mass "
+        f"{t1['mean_kg']:.1f} kg (paper 587.0 kg) → {out}/report.html, metrics.json"
     )
