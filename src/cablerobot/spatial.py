@@ -79,6 +79,60 @@ def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
     return out
 
 
+def rpy_to_quaternion(rpy: ArrayLike) -> FloatArray:
+    """Unit quaternions ``[w, x, y, z]`` of ``Rz(yaw) Ry(pitch) Rx(roll)`` (same rotation as
+    :func:`rpy_to_matrix`).
+
+    Parameters
+    ----------
+    rpy : array_like, shape (..., 3)
+        ``[roll, pitch, yaw]`` in rad.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Scalar first.
+    """
+    rpy = as_float_array(rpy, "rpy", (3,))
+    half = 0.5 * rpy
+    cr, cp, cy = np.cos(half[..., 0]), np.cos(half[..., 1]), np.cos(half[..., 2])
+    sr, sp, sy = np.sin(half[..., 0]), np.sin(half[..., 1]), np.sin(half[..., 2])
+    out = np.empty((*rpy.shape[:-1], 4))
+    out[..., 0] = cr * cp * cy + sr * sp * sy
+    out[..., 1] = sr * cp * cy - cr * sp * sy
+    out[..., 2] = cr * sp * cy + sr * cp * sy
+    out[..., 3] = cr * cp * sy - sr * sp * cy
+    return out
+
+
+def quaternion_to_matrix(quaternion: ArrayLike) -> FloatArray:
+    """Rotation matrices of unit quaternions ``[w, x, y, z]``.
+
+    Parameters
+    ----------
+    quaternion : array_like, shape (..., 4)
+        Scalar first; assumed of unit norm (not renormalised).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``bRp`` when the quaternion is the platform's orientation in Fb.
+    """
+    q = as_float_array(quaternion, "quaternion", (4,))
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    out = np.empty((*q.shape[:-1], 3, 3))
+    out[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    out[..., 0, 1] = 2 * (x * y - w * z)
+    out[..., 0, 2] = 2 * (x * z + w * y)
+    out[..., 1, 0] = 2 * (x * y + w * z)
+    out[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    out[..., 1, 2] = 2 * (y * z - w * x)
+    out[..., 2, 0] = 2 * (x * z - w * y)
+    out[..., 2, 1] = 2 * (y * z + w * x)
+    out[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return out
+
+
 def matrix_to_rpy(matrix: ArrayLike) -> FloatArray:
     """Roll-pitch-yaw angles (rad) of rotation matrices, inverse of :func:`rpy_to_matrix`.
 

@@ -33,7 +33,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobot.errors import CableRobotError
-from cablerobot.spatial import FloatArray, matrix_to_rpy
+from cablerobot.spatial import (
+    GRAVITY,
+    FloatArray,
+    matrix_to_rpy,
+    quaternion_to_matrix,
+    rpy_to_quaternion,
+)
 
 if TYPE_CHECKING:
     from cablerobot.parallel.robot import ParallelRobot
@@ -50,20 +56,6 @@ __all__ = [
 
 def _fmt(values: ArrayLike) -> str:
     return " ".join(f"{float(v):.12g}" for v in np.ravel(values))
-
-
-def _quat(rpy: FloatArray) -> FloatArray:
-    """``[w, x, y, z]`` of ``Rz(yaw) Ry(pitch) Rx(roll)``."""
-    r, p, y = 0.5 * np.asarray(rpy, dtype=float)
-    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
-    return np.array(
-        [
-            cr * cp * cy + sr * sp * sy,
-            sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy,
-        ]
-    )
 
 
 def homing_rest_lengths(robot: ParallelRobot, pose: ArrayLike) -> FloatArray:
@@ -130,7 +122,7 @@ def robot_to_mjcf(
         f"<mujoco model={quoteattr(robot.name)}>",
         f"  <!-- exported by cablerobot from {robot.source or 'a robot built in code'}; SI units -->",
         '  <compiler angle="radian" autolimits="true"/>',
-        f'  <option timestep="{timestep:.12g}" gravity="0 0 -9.81" integrator="{integrator}">',
+        f'  <option timestep="{timestep:.12g}" gravity="{_fmt(GRAVITY)}" integrator="{integrator}">',
         '    <flag contact="disable"/>',
         "  </option>",
         '  <visual><global offwidth="1280" offheight="960"/></visual>',
@@ -144,7 +136,7 @@ def robot_to_mjcf(
             f'    <site name="A{c.name}" pos="{_fmt(c.exit_point)}" size="0.04" rgba="0.8 0.2 0.2 1"/>'
         )
     lines += [
-        f'    <body name="platform" pos="{_fmt(x0[:3])}" quat="{_fmt(_quat(x0[3:]))}">',
+        f'    <body name="platform" pos="{_fmt(x0[:3])}" quat="{_fmt(rpy_to_quaternion(x0[3:]))}">',
         '      <freejoint name="platform"/>',
         f'      <inertial pos="{_fmt(p.center_of_mass)}" mass="{p.mass:.12g}" '
         f'fullinertia="{_fmt([ig[0, 0], ig[1, 1], ig[2, 2], ig[0, 1], ig[0, 2], ig[1, 2]])}"/>',
@@ -169,7 +161,7 @@ def robot_to_mjcf(
     lines += [
         "  </tendon>",
         "  <keyframe>",
-        f'    <key name="start" qpos="{_fmt(np.concatenate([x0[:3], _quat(x0[3:])]))}"/>',
+        f'    <key name="start" qpos="{_fmt(np.concatenate([x0[:3], rpy_to_quaternion(x0[3:])]))}"/>',
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -240,14 +232,7 @@ class MujocoCables:
     def pose(self) -> FloatArray:
         """Platform pose ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
         q = self.data.qpos
-        w, x, y, z = q[3], q[4], q[5], q[6]
-        rot = np.array(
-            [
-                [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-            ]
-        )
+        rot = quaternion_to_matrix(q[3:7])
         return np.concatenate([q[:3], matrix_to_rpy(rot)])
 
     @property

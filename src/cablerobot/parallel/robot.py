@@ -94,7 +94,6 @@ class ParallelRobot:
     home_pose: FloatArray = field(default_factory=lambda: frozen_array(np.zeros(6)))
     description: str = ""
     source: str = ""
-    # --- simulation attributes (drives, cable model, pulleys, sensors) go here ---
     #: Winch drives (:mod:`cablerobot.parallel.simulation.drives`); None if the file has none.
     drives: DriveParameters | None = None
     #: Elastic cable model (:mod:`cablerobot.parallel.simulation.cables`).
@@ -103,8 +102,6 @@ class ParallelRobot:
     pulleys: PulleyParameters | None = None
     #: Encoders and dynamometers (:mod:`cablerobot.parallel.simulation.sensors`).
     sensors: SensorParameters | None = None
-
-    # --- control attributes go here ---
     #: The controllers' gains and models (the file's ``control`` section), or None.
     control: ControlParameters | None = None
 

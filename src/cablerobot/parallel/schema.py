@@ -157,13 +157,12 @@ class ParallelRobotSpec(StrictModel):
     home_pose: Annotated[list[Finite], Len(6, 6)] | None = None
     cables: list[CableSpec]
     platform: PlatformSpec
-    # --- simulation sections (drives, cable model, pulleys, sensors) go here ---
+    # simulation sections (None: not simulated)
     drives: DrivesSpec | None = None
     cable_model: CableModelSpec | None = None
     pulleys: PulleysSpec | None = None
     sensors: SensorsSpec | None = None
-
-    # --- control section goes here ---
+    # the controllers' gains and models
     control: ControlSpec | None = None
 
 
@@ -388,8 +387,6 @@ def build(data: Mapping[str, Any], origin: str) -> ParallelRobot:
         home_pose=home,
         description=spec.description.strip(),
         source=origin,
-        # --- simulation fields ---
         **_build_simulation(spec, []),
-        # --- control fields ---
         control=None if spec.control is None else ControlParameters(**spec.control.model_dump()),
     )

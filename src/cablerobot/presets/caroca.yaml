@@ -41,7 +41,7 @@ platform:
     - [0.0, 99.1, 0.0]
     - [0.0, 0.0, 137.3]
 
-# --- simulation sections (drives, cable model, pulleys, sensors) ---
+# Simulation sections (drives, cable model, pulleys, sensors).
 # Used by the simulator (cablerobot.parallel.simulation); the controllers' model ignores them except
 # for the winch radius and reduction. Values the study does not give are our choice, each reasoned.
 drives:
@@ -110,7 +110,7 @@ sensors:
     gain_error_std: 0.005
     offset_error_std: 5.0
 
-# --- control section ---
+# Control section.
 # Gains and models of the PD / PDFF / PDFFRT / PDFF+ controllers (cablerobot.parallel.control).
 # The study gives no values; each is chosen as stated, once, on the empty platform (366 kg), and the
 # same values serve every controller and payload (Picard 2018, section 4).

@@ -32,7 +32,7 @@ from cablerobot.spatial import FloatArray, as_float_array, euler_rate_matrix, rp
 
 
 @dataclass(frozen=True)
-class PulleyGeometry:
+class PulleyCableGeometry:
     """Inverse geometry of a robot whose cables run over swivel pulleys.
 
     Attributes
@@ -86,7 +86,7 @@ class Pulleys:
     swivel_axes: FloatArray
     radii: FloatArray
 
-    def geometry(self, anchor_points: ArrayLike, pose: ArrayLike) -> PulleyGeometry:
+    def geometry(self, anchor_points: ArrayLike, pose: ArrayLike) -> PulleyCableGeometry:
         """:func:`pulley_geometry` with these pulleys."""
         return pulley_geometry(
             self.swivel_points, self.swivel_axes, self.radii, anchor_points, pose
@@ -120,7 +120,7 @@ def pulley_geometry(
     radii: ArrayLike,
     anchor_points: ArrayLike,
     pose: ArrayLike,
-) -> PulleyGeometry:
+) -> PulleyCableGeometry:
     """Pulley-aware inverse geometry for a batch of poses (see the module notes for the model).
 
     Parameters
@@ -138,7 +138,7 @@ def pulley_geometry(
 
     Returns
     -------
-    PulleyGeometry
+    PulleyCableGeometry
 
     Raises
     ------
@@ -157,7 +157,7 @@ def pulley_geometry(
     exits = plant.exit_points
     units = plant.unit_vectors
     wrench = np.concatenate([units, np.cross(anchors, units)], axis=-1)
-    return PulleyGeometry(
+    return PulleyCableGeometry(
         lengths=rho * wrap + free,
         free_lengths=free,
         wrap_angles=wrap,

@@ -44,7 +44,13 @@ from cablerobot.parallel.simulation.payloads import Body, Payload, composite_bod
 from cablerobot.parallel.simulation.plant import Plant, SimulationSetupError
 from cablerobot.parallel.simulation.result import SimulationResult
 from cablerobot.parallel.simulation.sensors import Dynamometers, Encoders
-from cablerobot.spatial import FloatArray, matrix_to_rpy
+from cablerobot.spatial import (
+    GRAVITY,
+    FloatArray,
+    matrix_to_rpy,
+    quaternion_to_matrix,
+    rpy_to_quaternion,
+)
 
 if TYPE_CHECKING:
     from cablerobot.parallel.robot import ParallelRobot
@@ -75,40 +81,6 @@ def homing_tensions(wrench_matrix: FloatArray, wrench: FloatArray) -> FloatArray
     b = np.concatenate([-wrench, np.zeros(m)])
     sol: FloatArray = lsq_linear(a, b, bounds=(0.0, np.inf)).x
     return sol
-
-
-def _quat_from_rpy(rpy: FloatArray) -> list[float]:
-    r, p, y = (0.5 * float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(y),
-        math.sin(y),
-    )
-    return [
-        cr * cp * cy + sr * sp * sy,
-        sr * cp * cy - cr * sp * sy,
-        cr * sp * cy + sr * cp * sy,
-        cr * cp * sy - sr * sp * cy,
-    ]
-
-
-def _quat_to_matrix(q: FloatArray) -> FloatArray:
-    """Rotation matrices ``(..., 3, 3)`` of unit quaternions ``(..., 4)`` ``[w, x, y, z]``."""
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty((*q.shape[:-1], 3, 3))
-    out[..., 0, 0] = 1 - 2 * (y * y + z * z)
-    out[..., 0, 1] = 2 * (x * y - w * z)
-    out[..., 0, 2] = 2 * (x * z + w * y)
-    out[..., 1, 0] = 2 * (x * y + w * z)
-    out[..., 1, 1] = 1 - 2 * (x * x + z * z)
-    out[..., 1, 2] = 2 * (y * z - w * x)
-    out[..., 2, 0] = 2 * (x * z - w * y)
-    out[..., 2, 1] = 2 * (y * z + w * x)
-    out[..., 2, 2] = 1 - 2 * (x * x + y * y)
-    return out
 
 
 class Simulator:
@@ -313,7 +285,7 @@ class Simulator:
         # ---------------- state (kernel layout, see cablerobot.parallel.simulation.kernel)
         state = np.zeros(13)
         state[:3] = x0[:3]
-        state[3:7] = _quat_from_rpy(x0[3:])
+        state[3:7] = rpy_to_quaternion(x0[3:])
         lens = np.vstack([rest0, rest0 + routing])  # [L0 − ρβ ; L0 + routing]
         offset0 = rest0.copy()
         arc = np.zeros(m)  # ρβ
@@ -381,7 +353,7 @@ class Simulator:
         if callable(reset):
             reset(enc.angles(q_start))
 
-        gz = -9.81
+        gz = float(GRAVITY[2])
         ev_i = 0
         report_every = max(1, n_samples // 100)
 
@@ -470,7 +442,7 @@ class Simulator:
         rec_twist = rec_state[:, 7:13]
 
         # ---------------- assemble the result
-        rots = _quat_to_matrix(rec_quat)
+        rots = quaternion_to_matrix(rec_quat)
         pose = np.concatenate([rec_pos, matrix_to_rpy(rots)], axis=1)
         desired = np.asarray(trajectory.sample(rec_t).pose, dtype=np.float64)
         geo = plant.cable_geometry(pose)
@@ -525,7 +497,7 @@ class Simulator:
         """Twist after picking a payload at rest: the spatial momentum about P is conserved."""
         from cablerobot.parallel.dynamics import spatial_inertia
 
-        rot = _quat_to_matrix(np.array(quat))
+        rot = quaternion_to_matrix(np.array(quat))
         pose = np.concatenate([np.zeros(3), matrix_to_rpy(rot)])
         i_old = spatial_inertia(
             pose, mass=old.mass, center_of_mass=old.center_of_mass, inertia=old.inertia
