@@ -10,6 +10,8 @@ import pytest
 from cablerobot import CableRobotError, ParallelRobot
 from cablerobot.parallel.control.controllers import (
     CONTROLLERS,
+    PDController,
+    PDFFController,
     PDFFPlusController,
     PDFFRTController,
     make_controller,
@@ -159,27 +161,35 @@ def test_pdffrt_estimates_and_compensates_the_true_mass(caroca: ParallelRobot) -
 
 
 def test_controller_factory_errors(caroca: ParallelRobot) -> None:
-    assert set(CONTROLLERS) == {"PD", "PDFF", "PDFFRT", "PDFF+"}
-    with pytest.raises(CableRobotError, match="unknown controller"):
+    with pytest.raises(CableRobotError, match="unknown controller 'LQR'; available: PD, "):
         make_controller("LQR", caroca, hold(caroca))
     with pytest.raises(CableRobotError, match="true mass"):
         make_controller("PDFF+", caroca, hold(caroca))
     bare = replace(caroca, control=None)
     with pytest.raises(CableRobotError, match="no `control` section"):
         make_controller("PD", bare, hold(caroca))
+    assert make_controller("motor-pd", bare, hold(caroca)) is not None  # needs no control section
 
 
-def test_study_controllers_are_available_to_simulate(caroca: ParallelRobot) -> None:
-    """``cablerobot simulate --controller PDFFRT`` finds the study's controllers by name."""
-    from cablerobot.parallel.simulation.controllers import available_controllers
-    from cablerobot.parallel.simulation.interface import ControllerSetup
+def test_one_registry_reaches_every_controller(caroca: ParallelRobot) -> None:
+    """``simulate --controller NAME`` and the study build every controller from one registry."""
+    from cablerobot.parallel.control.controllers import PulleyAwarePDFFRTController
+    from cablerobot.parallel.simulation import MotorPD
 
-    factories = available_controllers()
-    assert {"PD", "PDFF", "PDFFRT", "PDFF+"} <= set(factories)
-    setup = ControllerSetup(caroca, hold(caroca), 0.01, 615.0)
-    plus = factories["PDFF+"](setup)
-    assert isinstance(plus, PDFFPlusController) and plus.mass == 615.0
-    assert isinstance(factories["PDFFRT"](setup), PDFFRTController)
+    assert set(CONTROLLERS) == {"PD", "PDFF", "PDFFRT", "PDFF+", "PDFFRT-pulleys", "motor-pd"}
+    kinds = {
+        "PD": PDController,
+        "PDFF": PDFFController,
+        "PDFFRT": PDFFRTController,
+        "PDFF+": PDFFPlusController,
+        "PDFFRT-pulleys": PulleyAwarePDFFRTController,
+        "motor-pd": MotorPD,
+    }
+    for name, kind in kinds.items():
+        ctrl = make_controller(name, caroca, hold(caroca), true_mass=615.0)
+        assert type(ctrl) is kind, name
+    plus = make_controller("PDFF+", caroca, hold(caroca), true_mass=615.0)
+    assert plus.mass == 615.0
 
 
 def test_pulley_aware_pdffrt_balances_the_real_cables(caroca: ParallelRobot) -> None:

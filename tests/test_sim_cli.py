@@ -42,6 +42,25 @@ def test_simulate_errors_are_one_line(tmp_path):
         [*cmd, "--controller", "nope", "--out", str(tmp_path / "x")], capture_output=True, text=True
     )
     assert bad.returncode == 2
-    assert bad.stderr.startswith("error: unknown controller 'nope'; available: ")
-    assert "motor-pd" in bad.stderr
+    assert bad.stderr.startswith("error: ") and bad.stderr.count("\n") == 1
+    assert "'nope' is not one of" in bad.stderr
+    for name in ("PD", "PDFFRT-pulleys", "motor-pd"):
+        assert f"'{name}'" in bad.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_simulate_default_is_the_studys_pd(tmp_path):
+    """Without --controller, simulate runs the study's PD with the robot file's gains."""
+    res = CliRunner().invoke(
+        main,
+        [
+            "simulate", "caroca", "--trajectory", "caroca-test", "--duration", "0.2",
+            "--out", str(tmp_path / "run"), "--json",
+        ],
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    back = SimulationResult.load(tmp_path / "run" / "result.npz")
+    assert back.metadata["controller"] == "PD"
+    assert (
+        "tau_friction" in back.telemetry
+    )  # the study's PD compensates friction; motor-pd does not

@@ -127,7 +127,8 @@ def test_other_geometries_agree(caroca, name):
     start = np.asarray(robot.home_pose, dtype=float)
     end = start + np.array([0.05, -0.04, 0.03, 0.02, -0.03, 0.04])
     path = QuinticPath([start, end], 2.0)
-    cmp = compare_open_loop(robot, path, integrator="Euler")
+    falls = name.startswith("fully-constrained")
+    cmp = compare_open_loop(robot, path, integrator="Euler", allow_unbalanced_start=falls)
     assert np.max(np.abs(cmp.pose_mujoco[-1] - cmp.pose_mujoco[0])) > 0.01  # it moved
     # rounding differences grow a little in the undamped oscillations (measured: ≤ 3e-9)
     assert cmp.max_position_difference < 1e-7

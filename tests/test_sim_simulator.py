@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from cablerobot.errors import CableRobotError
+from cablerobot.parallel.control.controllers import make_controller
 from cablerobot.parallel.simulation import (
     Measurements,
     SimulationResult,
@@ -83,7 +84,7 @@ def test_slack_cables_never_push(caroca):
 def test_payload_drop_and_pick(caroca):
     drop = steel_plate("M2", mass=249.0, thickness=0.03, width=1.2, top=-0.5, release_time=0.3)
     sim = Simulator(caroca, payloads=[drop])
-    res = sim.run(HOLD, duration=1.0)
+    res = sim.run(HOLD, make_controller("motor-pd", caroca, HOLD), duration=1.0)
     assert res.carried_mass[0] == pytest.approx(366.0 + 249.0)
     assert res.carried_mass[-1] == pytest.approx(366.0)
     # the platform jumps up when the load is released
@@ -113,12 +114,13 @@ def test_invalid_setup(caroca):
 def test_holding_the_exit_point_between_pulley_updates_is_second_order(caroca):
     """The default pulley update (every control period) against an update at every step."""
     traj = load_trajectory("caroca-test")
-    every = Simulator(caroca, pulley_update_period=1e-3).run(traj, duration=3.0)
-    held = Simulator(caroca).run(traj, duration=3.0)
+    pd = make_controller("motor-pd", caroca, traj)  # stiff: the plant, not the controller, matters
+    every = Simulator(caroca, pulley_update_period=1e-3).run(traj, pd, duration=3.0)
+    held = Simulator(caroca).run(traj, pd, duration=3.0)
     assert np.max(np.abs(every.pose - held.pose)) < 1e-6
     assert np.max(np.abs(every.tensions - held.tensions)) < 0.5
     # and the pulleys do matter: with fixed exit points the platform is elsewhere
-    fixed = Simulator(caroca, pulleys=False).run(traj, duration=3.0)
+    fixed = Simulator(caroca, pulleys=False).run(traj, pd, duration=3.0)
     assert np.max(np.abs(fixed.pose[:, :3] - held.pose[:, :3])) > 2e-4
 
 
@@ -134,8 +136,8 @@ def test_pulleys_make_the_fixed_exit_estimator_under_estimate(caroca):
     346.8 kg (-5 %), attributed to the pulleys' moving exit points. The plant with its pulleys
     gives a few percent under-estimate; with fixed exit points the estimate is unbiased."""
     traj = load_trajectory("caroca-test")
-    with_pulleys = simulate(caroca, traj, seed=4)
-    fixed = simulate(caroca, traj, pulleys=False, seed=4)
+    with_pulleys = simulate(caroca, traj, make_controller("motor-pd", caroca, traj), seed=4)
+    fixed = simulate(caroca, traj, make_controller("motor-pd", caroca, traj), pulleys=False, seed=4)
     bias = _fixed_exit_mass_estimate(caroca, with_pulleys).mean() / 366.0 - 1.0
     unbiased = _fixed_exit_mass_estimate(caroca, fixed).mean() / 366.0 - 1.0
     assert -0.08 < bias < -0.02

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import sys
-from typing import Any
 
 import click
 
@@ -16,21 +15,7 @@ from cablerobot.cli.common import (
     pose_from_cli,
 )
 from cablerobot.errors import CableRobotError
-
-#: Plate thickness and width of the payloads ``--payload`` adds (m): steel plates held flat under
-#: the platform, as the study's M1 and M2 picked by magnets.
-PLATE_THICKNESS = 0.03
-PLATE_WIDTH = 1.2
-
-
-def _load_trajectory(name: str) -> Any:
-    try:
-        from cablerobot.trajectory import load_trajectory
-    except ImportError as exc:  # pragma: no cover - until the trajectory module is merged
-        raise CableRobotError(
-            f"trajectory {name!r}: cablerobot.trajectory is not available"
-        ) from exc
-    return load_trajectory(name)
+from cablerobot.parallel.control.controllers import CONTROLLERS
 
 
 @click.command()
@@ -43,7 +28,8 @@ def _load_trajectory(name: str) -> Any:
     type=click.FloatRange(min=0.0),
     default=0.0,
     show_default=True,
-    help="Mass of a steel plate carried under the platform (kg); 0 for none.",
+    help="Mass of the study's steel plate carried under the platform (kg; 40 mm × 1.0 m, upper "
+    "face at the lowest platform anchor, as the study's M1 and M2); 0 for none.",
 )
 @click.option(
     "--pick-at",
@@ -61,9 +47,12 @@ def _load_trajectory(name: str) -> Any:
 @click.option(
     "--controller",
     "controller_name",
-    default="motor-pd",
+    type=click.Choice(list(CONTROLLERS)),
+    default="PD",
     show_default=True,
-    help="Controller name.",
+    help="Controller: the study's PD, PDFF, PDFFRT, PDFF+ (gains from the robot file's control "
+    "section), PDFFRT-pulleys (beyond the study), or motor-pd (fixed-gain motor PD for robot files "
+    "without a control section).",
 )
 @click.option(
     "--seed", type=int, default=0, show_default=True, help="Seed of the sensor errors and noise."
@@ -112,26 +101,22 @@ def simulate(
 ) -> None:
     """Simulate ROBOT along a trajectory under a controller; write DIR/result.npz, DIR/metrics.json
     and the figures DIR/overview.png, DIR/tensions.png, DIR/pose.png."""
-    from cablerobot.outputs import atomic_write_json, staged_directory
-    from cablerobot.parallel.simulation import Simulator, steel_plate
-    from cablerobot.parallel.simulation.controllers import make_controller
-    from cablerobot.parallel.simulation.interface import ControllerSetup
+    import numpy as np
 
+    from cablerobot.outputs import atomic_write_json, staged_directory
+    from cablerobot.parallel.control.controllers import make_controller
+    from cablerobot.parallel.simulation import Simulator, study_plate
+    from cablerobot.trajectory import load_trajectory
+
+    for label, value in (("--payload", payload), ("--pick-at", pick_at), ("--drop-at", drop_at)):
+        if value is not None and not math.isfinite(value):
+            raise CableRobotError(f"{label} {value}: expected a finite number")
     r = parallel_robot(robot)
-    traj = _load_trajectory(trajectory_name)
+    traj = load_trajectory(trajectory_name)
     payloads = []
     if payload > 0.0:
-        payloads.append(
-            steel_plate(
-                "payload",
-                mass=payload,
-                thickness=PLATE_THICKNESS,
-                width=PLATE_WIDTH,
-                top=float(r.anchor_points[:, 2].min()),
-                attach_time=pick_at,
-                release_time=math.inf if drop_at is None else drop_at,
-            )
-        )
+        release = math.inf if drop_at is None else drop_at
+        payloads.append(study_plate(r, payload, attach_time=pick_at, release_time=release))
     sim = Simulator(
         r,
         payloads=payloads,
@@ -140,13 +125,13 @@ def simulate(
         control_period=control_period,
         seed=seed,
     )
-    setup = ControllerSetup(
-        robot=r,
-        trajectory=traj,
-        control_period=control_period,
+    controller = make_controller(
+        controller_name,
+        r,
+        traj,
         true_mass=sim.body_at(0.0).mass,
+        control_period=control_period,
     )
-    controller = make_controller(controller_name, setup)
     with click.progressbar(length=1000, label="simulating", file=sys.stderr) as bar:
         state = {"shown": 0}
 
@@ -164,6 +149,15 @@ def simulate(
             trajectory_name=trajectory_name,
         )
     metrics = result.metrics()
+    over = np.asarray(result.tensions) > np.asarray(r.tension_max)
+    metrics["samples_above_tension_max"] = int(np.count_nonzero(over.any(axis=1)))
+    if metrics["samples_above_tension_max"]:
+        worst = float(np.max(np.asarray(result.tensions) - np.asarray(r.tension_max)))
+        click.echo(
+            f"warning: {metrics['samples_above_tension_max']} of {len(result.time)} samples have a "
+            f"tension above tension_max (worst by {worst:.0f} N)",
+            err=True,
+        )
     with staged_directory(out) as stage:
         result.save(stage / "result.npz")
         atomic_write_json(stage / "metrics.json", {"metadata": result.metadata, "metrics": metrics})
@@ -224,7 +218,7 @@ def export_mjcf(
 
     r = parallel_robot(robot)
     x0 = r.home_pose if pose is None else pose_from_cli(pose, degrees)
-    rest = homing_rest_lengths(r, x0)
+    rest = homing_rest_lengths(r, x0)  # raises if the pose is not finite or cannot be held
     text = robot_to_mjcf(r, pose=x0, rest_lengths=rest, timestep=timestep, integrator=integrator)
     path = atomic_write_text(output, text)
     if as_json:

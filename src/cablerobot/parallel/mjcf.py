@@ -176,6 +176,9 @@ class MujocoCables:
     robot : ParallelRobot
     pose : array_like, shape (6,), optional
         Initial pose (default the home pose); the platform starts there at rest.
+    rest_lengths : array_like, shape (m,), optional
+        Initial cable rest lengths (m); default the homing lengths at ``pose``
+        (:func:`homing_rest_lengths`, which raises if the pose cannot be held).
     timestep : float
         s.
     integrator : str
@@ -187,6 +190,7 @@ class MujocoCables:
         robot: ParallelRobot,
         *,
         pose: ArrayLike | None = None,
+        rest_lengths: ArrayLike | None = None,
         timestep: float = 1e-3,
         integrator: str = "RK4",
     ) -> None:
@@ -197,7 +201,13 @@ class MujocoCables:
         self.robot = robot
         self._mujoco: Any = mujoco
         self.model: Any = mujoco.MjModel.from_xml_string(
-            robot_to_mjcf(robot, pose=pose, timestep=timestep, integrator=integrator)
+            robot_to_mjcf(
+                robot,
+                pose=pose,
+                rest_lengths=rest_lengths,
+                timestep=timestep,
+                integrator=integrator,
+            )
         )
         self.data: Any = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
@@ -291,6 +301,7 @@ def compare_open_loop(
     dt: float = 1e-3,
     sample_every: int = 10,
     integrator: str = "RK4",
+    allow_unbalanced_start: bool = False,
 ) -> OpenLoopComparison:
     """Drive the cablerobot simulator (fixed exit points) and the exported MuJoCo model with the
     same rest lengths, open loop, and record both platform trajectories.
@@ -316,10 +327,19 @@ def compare_open_loop(
     integrator : str
         MuJoCo's integrator (``RK4``: an independent scheme; ``Euler``: MuJoCo's semi-implicit
         Euler, the same scheme as cablerobot's).
+    allow_unbalanced_start : bool
+        Start even where the cables cannot hold the platform (it falls); see
+        :class:`~cablerobot.parallel.simulation.Simulator`.
     """
     from cablerobot.parallel.simulation import Simulator
 
-    sim = Simulator(robot, pulleys=False, dt=dt, control_period=sample_every * dt)
+    sim = Simulator(
+        robot,
+        pulleys=False,
+        dt=dt,
+        control_period=sample_every * dt,
+        allow_unbalanced_start=allow_unbalanced_start,
+    )
     x0 = np.asarray(trajectory.sample(np.float64(0.0)).pose, dtype=np.float64)
     l_zero, rest0, _ = sim.homing(x0)
     assert robot.drives is not None
@@ -340,7 +360,7 @@ def compare_open_loop(
     rest = rest0 + rw * motor_angles(steps)
     rates = np.zeros_like(rest)
     rates[:-1] = np.diff(rest, axis=0) / dt
-    mj = MujocoCables(robot, pose=x0, timestep=dt, integrator=integrator)
+    mj = MujocoCables(robot, pose=x0, rest_lengths=rest0, timestep=dt, integrator=integrator)
     poses = np.empty((len(ours.time), 6))
     start = time.perf_counter()
     for n in range(n_steps + 1):

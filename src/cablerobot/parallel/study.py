@@ -84,10 +84,6 @@ CONTROLLER_NAMES = ("PD", "PDFF", "PDFFRT", "PDFF+")
 DROP_POSE = np.array([0.0, 0.0, 1.3, 0.0, 0.0, 0.0])
 DROP_RELEASE = 2.0
 DROP_DURATION = 6.0
-#: Plates under the platform: thickness and width (m), upper face at the platform's underside.
-PLATE_THICKNESS = 0.04
-PLATE_WIDTH = 1.0
-PLATFORM_UNDERSIDE = -0.5
 #: Key of the run beyond the study: PDFFRT on the pulley-aware model, 615 kg, PDFFRT-615's seed.
 BEYOND_KEY = "PDFFRT-pulleys-615"
 #: Samples (control periods) between two forward-geometry solves in the analysis.
@@ -148,23 +144,16 @@ def study_runs(duration: float | None = None) -> list[RunSpec]:
     return runs
 
 
-def _payloads(total_mass: float, release_time: float | None) -> list[Any]:
-    from cablerobot.parallel.simulation import steel_plate
+def _payloads(robot: Any, total_mass: float, release_time: float | None) -> list[Any]:
+    """M1 or M2 (the study's plates, :func:`~cablerobot.parallel.simulation.study_plate`)."""
+    from cablerobot.parallel.simulation import study_plate
 
     extra = total_mass - 366.0
     if extra <= 1e-9:
         return []
     name = "M1" if abs(extra - 122.0) < 1e-6 else "M2" if abs(extra - 249.0) < 1e-6 else "load"
-    return [
-        steel_plate(
-            name,
-            mass=extra,
-            thickness=PLATE_THICKNESS,
-            width=PLATE_WIDTH,
-            top=PLATFORM_UNDERSIDE,
-            release_time=math.inf if release_time is None else release_time,
-        )
-    ]
+    release = math.inf if release_time is None else release_time
+    return [study_plate(robot, extra, name=name, release_time=release)]
 
 
 def _trajectory(kind: str) -> Any:
@@ -367,7 +356,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     release = DROP_RELEASE if spec.kind == "drop" else None
     sim = Simulator(
         robot,
-        payloads=_payloads(spec.total_mass, release),
+        payloads=_payloads(robot, spec.total_mass, release),
         pulleys=True,
         dt=1e-3,
         control_period=robot.control.period,
@@ -891,6 +880,7 @@ def reproduce(
     dict
         The content of ``metrics.json``.
     """
+    from cablerobot.parallel.simulation.payloads import STUDY_PLATE_THICKNESS, STUDY_PLATE_WIDTH
     from cablerobot.parallel.study_report import figures, render
     from cablerobot.robotfile import load_parallel_robot
 
@@ -901,7 +891,8 @@ def reproduce(
     summary = summarise(results)
     robot = load_parallel_robot("caroca")
     path = _trajectory("trajectory").sample(np.arange(0.0, 30.0, 0.5)).pose
-    com = np.array([0.0, 0.0, (249.0 * (PLATFORM_UNDERSIDE - PLATE_THICKNESS / 2)) / 615.0])
+    (m2,) = _payloads(robot, 615.0, None)
+    com = m2.mass * np.asarray(m2.center_of_mass) / 615.0
     assert robot.pulleys is not None
     reference = str(robot.pulleys.reference)
     bias_series = {ref: geometric_bias(robot, path, 615.0, com, ref) for ref in REFERENCE_WORDS}
@@ -930,8 +921,8 @@ def reproduce(
         "friction compensation": f"F_c {gains.coulomb_friction} N·m, F_v {gains.viscous_friction} "
         f"N·m·s/rad, sign ramp over ±{gains.friction_speed_band} rad/s",
         "estimator filter": f"first-order low-pass, τ = {gains.estimator_time_constant} s",
-        "payloads": f"steel plates {PLATE_WIDTH} m wide, {PLATE_THICKNESS * 1e3:.0f} mm thick under "
-        "the platform (M1 122 kg, M2 249 kg)",
+        "payloads": f"steel plates {STUDY_PLATE_WIDTH} m wide, {STUDY_PLATE_THICKNESS * 1e3:.0f} mm "
+        "thick under the platform (M1 122 kg, M2 249 kg; cablerobot.parallel.simulation.study_plate)",
         "drop": f"MP + M2 held at C, M2 released at {DROP_RELEASE} s",
         "runs": ", ".join(f"{s.key} (seed {s.seed})" for s in runs),
         "duration": "full scenarios" if duration is None else f"shortened to {duration} s",

@@ -119,7 +119,8 @@ class MotorSpaceController:
         if params is None:
             raise CableRobotError(
                 f"robot {robot.name!r} has no `control` section and no gains were given; "
-                "expected ControlParameters (kp, kd, friction, estimator)"
+                "expected ControlParameters (kp, kd, friction, estimator), or use the `motor-pd` "
+                "controller"
             )
         self.robot = robot
         self.gains: ControlParameters = params
@@ -313,12 +314,18 @@ class PulleyAwarePDFFRTController(PDFFRTController):
         return geo.lengths, geo.wrench_matrix
 
 
-#: The controllers by the study's names.
-CONTROLLERS: dict[str, type[MotorSpaceController]] = {
-    "PD": PDController,
-    "PDFF": PDFFController,
-    "PDFFRT": PDFFRTController,
-    "PDFF+": PDFFPlusController,
+#: Every controller by name: the one registry (``cablerobot simulate --controller NAME``, the
+#: study). The study's PD, PDFF, PDFFRT and PDFF+ with the robot file's ``control`` section;
+#: ``PDFFRT-pulleys`` beyond the study; ``motor-pd``
+#: (:class:`~cablerobot.parallel.simulation.pd.MotorPD`) for robot files without a ``control``
+#: section (fixed gains, no friction compensation, no feedforward).
+CONTROLLERS: dict[str, str] = {
+    "PD": "the study's PD with friction compensation (robot file's control section)",
+    "PDFF": "PD + feedforward with the platform's own mass",
+    "PDFFRT": "PD + feedforward with the real-time payload estimate",
+    "PDFF+": "PD + feedforward with the true total mass (the study's ideal reference)",
+    "PDFFRT-pulleys": "PDFFRT on a pulley-aware model (beyond the study)",
+    "motor-pd": "plain motor PD with fixed gains, for robots without a control section",
 }
 
 
@@ -329,21 +336,46 @@ def make_controller(
     *,
     gains: ControlParameters | None = None,
     true_mass: float | None = None,
-) -> MotorSpaceController:
-    """Build a controller by its study name (``PD``, ``PDFF``, ``PDFFRT``, ``PDFF+``), or
-    ``PDFFRT-pulleys`` (:class:`PulleyAwarePDFFRTController`, beyond the study).
+    control_period: float | None = None,
+) -> Any:
+    """Build the controller called ``name`` (a key of :data:`CONTROLLERS`).
 
-    ``true_mass`` (kg) is required by ``PDFF+`` and ignored by the others.
+    Parameters
+    ----------
+    name : str
+    robot : ParallelRobot
+        The controller's model (fixed exit points).
+    trajectory : DesiredTrajectory
+    gains : ControlParameters, optional
+        Default the robot file's ``control`` section (not used by ``motor-pd``).
+    true_mass : float, optional
+        kg; required by ``PDFF+`` (the true total mass), ignored by the others.
+    control_period : float, optional
+        s; the grid ``motor-pd`` tabulates its set-points on (default 0.01 s); the study's
+        controllers use their gains' period.
+
+    Raises
+    ------
+    CableRobotError
+        Unknown name (the message lists the names), ``PDFF+`` without ``true_mass``, or a robot
+        without the section the controller needs.
     """
+    if name not in CONTROLLERS:
+        raise CableRobotError(f"unknown controller {name!r}; available: {', '.join(CONTROLLERS)}")
+    if name == "motor-pd":
+        from cablerobot.parallel.simulation.pd import MotorPD
+
+        period = 0.01 if control_period is None else control_period
+        return MotorPD.for_robot(robot, trajectory, period)
     if name == PulleyAwarePDFFRTController.name:
         return PulleyAwarePDFFRTController(robot, trajectory, gains)
-    if name not in CONTROLLERS:
-        raise CableRobotError(
-            f"unknown controller {name!r}; expected one of "
-            f"{[*sorted(CONTROLLERS), PulleyAwarePDFFRTController.name]}"
-        )
     if name == "PDFF+":
         if true_mass is None:
             raise CableRobotError("controller 'PDFF+' needs the true mass (true_mass, kg)")
         return PDFFPlusController(robot, trajectory, gains, mass=true_mass)
-    return CONTROLLERS[name](robot, trajectory, gains)
+    study: dict[str, type[MotorSpaceController]] = {
+        "PD": PDController,
+        "PDFF": PDFFController,
+        "PDFFRT": PDFFRTController,
+    }
+    return study[name](robot, trajectory, gains)

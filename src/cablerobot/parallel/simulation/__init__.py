@@ -4,8 +4,9 @@ The state layout and the controller interface are written down once, in
 :mod:`~cablerobot.parallel.simulation.interface`. Modules: :mod:`.drives` (winch drives),
 :mod:`.cables` (elastic unilateral cables, swivel pulleys), :mod:`.sensors` (encoders,
 dynamometers), :mod:`.payloads`, :mod:`.plant` (the simulated robot), :mod:`.simulator` (the loop),
-:mod:`.result` (time series, summary, figures, one-file save/load), :mod:`.pd` (the default
-motor-space PD controller) and :mod:`.controllers` (controllers by name, for the CLI).
+:mod:`.result` (time series, summary, figures, one-file save/load) and :mod:`.pd` (a plain
+motor-space PD for robot files without a ``control`` section). Controllers by name:
+:func:`cablerobot.parallel.control.controllers.make_controller`.
 """
 
 from cablerobot.parallel.simulation.cables import (
@@ -18,12 +19,16 @@ from cablerobot.parallel.simulation.cables import (
 from cablerobot.parallel.simulation.drives import DriveParameters
 from cablerobot.parallel.simulation.interface import (
     Controller,
-    ControllerFactory,
-    ControllerSetup,
     Measurements,
     Trajectory,
 )
-from cablerobot.parallel.simulation.payloads import Body, Payload, composite_body, steel_plate
+from cablerobot.parallel.simulation.payloads import (
+    Body,
+    Payload,
+    composite_body,
+    steel_plate,
+    study_plate,
+)
 from cablerobot.parallel.simulation.pd import MotorPD
 from cablerobot.parallel.simulation.plant import Plant, PlantGeometry, SimulationSetupError
 from cablerobot.parallel.simulation.result import SimulationResult
@@ -39,8 +44,6 @@ __all__ = [
     "Body",
     "CableParameters",
     "Controller",
-    "ControllerFactory",
-    "ControllerSetup",
     "DriveParameters",
     "DynamometerParameters",
     "Dynamometers",
@@ -63,4 +66,5 @@ __all__ = [
     "pulley_geometry",
     "simulate",
     "steel_plate",
+    "study_plate",
 ]

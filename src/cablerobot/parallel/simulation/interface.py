@@ -50,7 +50,6 @@ Controller interface (called every ``control_period``, 10 ms by default, zero-or
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
@@ -59,12 +58,10 @@ import numpy as np
 from cablerobot.spatial import FloatArray
 
 if TYPE_CHECKING:
-    from cablerobot.parallel.robot import ParallelRobot
+    pass
 
 __all__ = [
     "Controller",
-    "ControllerFactory",
-    "ControllerSetup",
     "Measurements",
     "Trajectory",
     "TrajectorySampleLike",
@@ -126,33 +123,6 @@ class Controller(Protocol):
 
     def __call__(self, t: float, measurements: Measurements) -> Any:
         """Motor torques ``(m,)`` (N·m) to hold until the next control instant."""
-
-
-@dataclass(frozen=True)
-class ControllerSetup:
-    """What a controller factory gets to build a controller for one simulation (CLI ``--controller``).
-
-    Attributes
-    ----------
-    robot : ParallelRobot
-        The controllers' model of the robot (fixed exit points).
-    trajectory : Trajectory
-        The desired trajectory.
-    control_period : float
-        The control period (s).
-    true_mass : float
-        The total mass the platform carries at t = 0 (kg) — only for ideal references that are
-        told the mass (the study's PDFF+); a real controller must not read it.
-    """
-
-    robot: ParallelRobot
-    trajectory: Trajectory
-    control_period: float
-    true_mass: float
-
-
-#: Builds a controller for one simulation.
-ControllerFactory = Callable[[ControllerSetup], Controller]
 
 
 def as_torques(value: Any, m: int) -> FloatArray:

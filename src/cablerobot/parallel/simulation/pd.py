@@ -1,10 +1,12 @@
-"""The simulator's default controller: a decentralised PD on the motor angles.
+"""A plain decentralised PD on the motor angles, for robot files without a ``control`` section.
 
 ``τ = K_p (q_d − q) + K_d (q̇_d − q̇)`` per motor, with the desired motor angles from the controllers'
 model (fixed exit points): ``q_d = (r / R) (l(X_d) − l_zero)`` and ``q̇_d = (r / R) J(X_d) v_d``,
 ``l_zero`` the model lengths at the trajectory's start pose (homing). No gravity compensation, no
-friction compensation: it stands in until the study's controllers (PD, PDFF, PDFFRT, PDFF+) are
-used, and shows the sag of a pure PD under load.
+friction compensation. The simulator's default, and ``cablerobot simulate``'s, is the study's PD
+(:class:`~cablerobot.parallel.control.controllers.PDController`, gains from the robot file's
+``control`` section); this one (``--controller motor-pd``) serves robot files that have drives but
+no ``control`` section, with the fixed gains below.
 
 Default gains ``K_p = 2.0 N·m/rad`` and ``K_d = 0.06 N·m·s/rad`` (motor side): with the CAROCA
 drives (``J_d = 2·10⁻³ kg·m²``) they give a motor-side natural frequency √(K_p / J_d) ≈ 32 rad/s and a

@@ -59,10 +59,16 @@ __all__ = ["Simulator", "homing_tensions", "simulate"]
 
 #: Largest physics step accepted (s).
 MAX_DT = 1e-3
+#: Largest unbalanced wrench at homing, relative to the weight (N per N): above it the start pose
+#: cannot be held and :meth:`Simulator.homing` raises.
+HOMING_TOLERANCE = 1e-4
 
 
 def homing_tensions(wrench_matrix: FloatArray, wrench: FloatArray) -> FloatArray:
     """Minimum-norm non-negative tensions with ``W t = −w`` (N), shape ``(m,)``.
+
+    When no non-negative ``t`` balances ``w`` the result is the regularised least-squares best
+    (``W t + w ≠ 0``); :meth:`Simulator.homing` checks that residual.
 
     Parameters
     ----------
@@ -110,6 +116,9 @@ class Simulator:
         the exit point changes the path length only to second order in the exit point's motion
         (below 10⁻⁸ m over 10 ms on the CAROCA test path; the tests compare with an update at every
         step).
+    allow_unbalanced_start : bool
+        Accept a start pose the cables cannot hold (the platform starts with the best non-negative
+        tensions and falls; for tests of slack cables). Default False: :meth:`homing` raises.
     """
 
     def __init__(
@@ -123,6 +132,7 @@ class Simulator:
         seed: int = 0,
         plant: Plant | None = None,
         pulley_update_period: float | None = None,
+        allow_unbalanced_start: bool = False,
     ) -> None:
         if not (0.0 < dt <= MAX_DT):
             raise SimulationSetupError(f"dt = {dt} s; expected 0 < dt <= {MAX_DT} s")
@@ -149,6 +159,7 @@ class Simulator:
             )
         self.pulley_update_steps = round(pul_ratio)
         self.seed = int(seed)
+        self.allow_unbalanced_start = bool(allow_unbalanced_start)
 
     # ------------------------------------------------------------------ helpers
     def body_at(self, t: float) -> Body:
@@ -164,13 +175,46 @@ class Simulator:
     def homing(self, start_pose: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(l_zero, rest_lengths, tensions)`` at homing on ``start_pose`` ``(6,)``: the controllers'
         model lengths (m), the plant's exit-to-anchor rest lengths at q = 0 (m), and the static
-        tensions they give at the start pose (N)."""
+        tensions they give at the start pose (N).
+
+        Raises
+        ------
+        SimulationSetupError
+            If the pose is not finite, or (unless ``allow_unbalanced_start``) the platform cannot
+            be held still there: the
+            non-negative tensions leave a wrench ``‖W t + w_g‖`` above :data:`HOMING_TOLERANCE`
+            times the weight (e.g. a pose above the exit points, where the cables cannot hold the
+            weight), or a tension exceeds the robot's ``tension_max``.
+        """
         x0 = np.asarray(start_pose, dtype=np.float64)
+        if x0.shape != (6,) or not np.all(np.isfinite(x0)):
+            raise SimulationSetupError(
+                f"homing pose {x0.tolist()}: expected 6 finite values (x, y, z m, roll, pitch, yaw rad)"
+            )
         l_zero = self.robot.cable_lengths(x0)
         geo = self.plant.cable_geometry(x0)
         body = self.body_at(0.0)
         wg = gravity_wrench(x0, body.mass, body.center_of_mass)
         t0 = homing_tensions(geo.wrench_matrix, wg)
+        residual = float(np.linalg.norm(geo.wrench_matrix @ t0 + wg))
+        weight = body.mass * float(np.linalg.norm(GRAVITY))
+        pose_txt = np.array2string(x0, precision=4, separator=", ")
+        if residual > HOMING_TOLERANCE * weight and not self.allow_unbalanced_start:
+            raise SimulationSetupError(
+                f"homing pose {pose_txt}: the cables cannot hold the platform "
+                f"({body.mass:g} kg) still there; the best non-negative tensions leave "
+                f"‖W t + w_g‖ = {residual:.4g} N (N·m) of a {weight:.4g} N weight unbalanced "
+                "(expected a pose inside the static workspace)"
+            )
+        t_max = np.asarray(self.robot.tension_max, dtype=np.float64)
+        over = np.nonzero(t0 > t_max * (1.0 + 1e-9))[0]
+        if over.size:
+            i = int(over[np.argmax(t0[over] - t_max[over])])
+            raise SimulationSetupError(
+                f"homing pose {pose_txt}: holding the platform ({body.mass:g} kg) needs "
+                f"{t0[i]:.1f} N in cable {i + 1}, above its tension_max {t_max[i]:g} N "
+                f"({over.size} cable(s) over); expected a pose the cables can hold"
+            )
         c = self.plant.cables
         total = (geo.lengths + c.routing_length) / (1.0 + t0 / c.axial_stiffness)
         return l_zero, total - c.routing_length, t0
@@ -196,8 +240,10 @@ class Simulator:
             Desired motion (``duration`` and vectorised ``sample(t)``); gives the start pose and the
             recorded desired pose.
         controller : Controller, optional
-            Called every control period. Default: :class:`~cablerobot.parallel.simulation.pd.MotorPD`
-            on this robot and trajectory.
+            Called every control period. Default: the study's ``PD``
+            (:class:`~cablerobot.parallel.control.controllers.PDController`, the robot file's
+            ``control`` section), or :class:`~cablerobot.parallel.simulation.pd.MotorPD` if the
+            robot file has no ``control`` section.
         duration : float, optional
             Simulated time (s).
         motor_angles : callable, optional
@@ -213,8 +259,8 @@ class Simulator:
         -------
         SimulationResult
         """
+        from cablerobot.parallel.control.controllers import make_controller
         from cablerobot.parallel.simulation import kernel  # numba: imported when first needed
-        from cablerobot.parallel.simulation.pd import MotorPD
 
         plant = self.plant
         m = plant.num_cables
@@ -241,8 +287,11 @@ class Simulator:
             raise SimulationSetupError("give either a controller or prescribed motor_angles")
         open_loop = motor_angles is not None
         if controller is None and not open_loop:
-            controller = MotorPD.for_robot(self.robot, trajectory, self.control_period)
-            controller_name = controller_name or "MotorPD (default)"
+            default = "PD" if self.robot.control is not None else "motor-pd"
+            controller = make_controller(
+                default, self.robot, trajectory, control_period=self.control_period
+            )
+            controller_name = controller_name or f"{default} (default)"
         if controller_name is None:
             controller_name = "open loop" if open_loop else type(controller).__name__
 

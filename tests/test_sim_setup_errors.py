@@ -1,0 +1,128 @@
+"""Bad simulation set-ups fail with one clean ``error:`` line (exit 2), never a silent run."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from cablerobot.cli import main
+from cablerobot.parallel.control.controllers import make_controller
+from cablerobot.parallel.mjcf import homing_rest_lengths
+from cablerobot.parallel.simulation import (
+    SimulationSetupError,
+    Simulator,
+    study_plate,
+)
+from cablerobot.parallel.simulation.payloads import STUDY_PLATE_THICKNESS
+from cablerobot.trajectory import Trajectory as Traj
+from cablerobot.trajectory import hold
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "cablerobot", *args], capture_output=True, text=True
+    )
+
+
+def _one_error_line(res: subprocess.CompletedProcess[str], *parts: str) -> None:
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), res.stderr
+    for part in parts:
+        assert part in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("z", [3.8, 4.5, 6.0])
+def test_homing_above_the_exit_points_is_refused(caroca, z):
+    """Above the highest exit point no non-negative tensions hold the weight."""
+    assert z + caroca.anchor_points[:, 2].min() > caroca.exit_points[:, 2].max()
+    pose = np.array([0.0, 0.0, z, 0.0, 0.0, 0.0])
+    with pytest.raises(SimulationSetupError, match=r"cannot hold the platform .*‖W t \+ w_g‖"):
+        Simulator(caroca).homing(pose)
+    with pytest.raises(SimulationSetupError, match="homing pose"):
+        homing_rest_lengths(caroca, pose)
+
+
+def test_homing_accepts_the_workspace_and_balances(caroca, rng):
+    """Inside the workspace the homing tensions balance the weight (residual ~ 0) within bounds."""
+    from cablerobot.parallel.dynamics import gravity_wrench
+
+    sim = Simulator(caroca)
+    for _ in range(10):
+        pose = np.concatenate([rng.uniform([-1, -1, 0.5], [1, 1, 1.8]), rng.uniform(-0.1, 0.1, 3)])
+        _, _, t0 = sim.homing(pose)
+        body = sim.body_at(0.0)
+        wg = gravity_wrench(pose, body.mass, body.center_of_mass)
+        geo = sim.plant.cable_geometry(pose)
+        assert np.linalg.norm(geo.wrench_matrix @ t0 + wg) < 1e-4 * body.mass * 9.81
+        assert np.all(t0 >= 0.0) and np.all(t0 <= caroca.tension_max)
+
+
+def test_homing_above_tension_max_and_nan_are_refused(caroca):
+    heavy = Simulator(caroca, payloads=[study_plate(caroca, 20000.0)])
+    with pytest.raises(SimulationSetupError, match="above its tension_max"):
+        heavy.homing(caroca.home_pose)
+    with pytest.raises(SimulationSetupError, match="6 finite values"):
+        Simulator(caroca).homing(np.array([0.0, 0.0, math.nan, 0.0, 0.0, 0.0]))
+
+
+def test_a_run_starting_above_the_exit_plane_raises(caroca):
+    pose = np.array([0.0, 0.0, 4.0, 0.0, 0.0, 0.0])
+    traj = Traj("high", (hold(pose, 1.0),), {})
+    ctrl = make_controller("PD", caroca, traj)
+    with pytest.raises(SimulationSetupError, match="cannot hold"):
+        Simulator(caroca).run(traj, ctrl)
+
+
+def test_export_mjcf_refuses_unholdable_and_nan_poses(tmp_path):
+    out = tmp_path / "m.xml"
+    high = _cli("export-mjcf", "caroca", "-o", str(out), "--pose", "0", "0", "4", "0", "0", "0")
+    _one_error_line(high, "homing pose", "cannot hold")
+    nan = _cli("export-mjcf", "caroca", "-o", str(out), "--pose", "0", "0", "nan", "0", "0", "0")
+    _one_error_line(nan, "6 finite values")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-5"])
+def test_simulate_rejects_bad_payloads(tmp_path, value):
+    res = _cli(
+        "simulate", "caroca", "--trajectory", "caroca-test", "--payload", value,
+        "--duration", "0.1", "--out", str(tmp_path / "x"),
+    )  # fmt: skip
+    _one_error_line(res, "--payload")
+    assert not (tmp_path / "x").exists()
+
+
+def test_simulate_warns_when_tensions_exceed_tension_max(tmp_path):
+    """A payload far above the rating is simulated but flagged (stderr warning + metric)."""
+    res = CliRunner().invoke(
+        main,
+        [
+            "simulate", "caroca", "--trajectory", "caroca-test", "--payload", "3000", "--pick-at", "0.05",
+            "--duration", "0.3", "--out", str(tmp_path / "x"), "--json",
+        ],
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["metrics"]["samples_above_tension_max"] > 0
+    assert "warning: " in res.stderr and "above tension_max" in res.stderr
+
+
+def test_simulate_payload_is_the_studys_plate(caroca):
+    """``simulate --payload 249`` and the study's M2 are the same plate (one helper)."""
+    from cablerobot.parallel.study import _payloads
+
+    (m2,) = _payloads(caroca, 615.0, None)
+    cli = study_plate(caroca, 249.0)
+    assert m2.mass == cli.mass == 249.0
+    np.testing.assert_array_equal(m2.center_of_mass, cli.center_of_mass)
+    np.testing.assert_array_equal(m2.inertia, cli.inertia)
+    assert cli.center_of_mass[2] == pytest.approx(-0.5 - STUDY_PLATE_THICKNESS / 2)
+    with pytest.raises(Exception, match="finite value > 0"):
+        study_plate(caroca, math.nan)
