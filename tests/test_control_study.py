@@ -48,10 +48,13 @@ def test_study_runs_cover_the_paper() -> None:
     keys = {r.key for r in runs}
     assert {f"{c}-{m:.0f}" for c in CONTROLLER_NAMES for m in MASSES} <= keys
     assert {"rotation", "drop", BEYOND_KEY} <= keys
-    study = [r for r in runs if r.key != BEYOND_KEY]
+    study = [r for r in runs if r.key != BEYOND_KEY and not r.plant_pulleys]
     assert len({r.seed for r in study}) == len(study)
     seeds = {r.key: r.seed for r in runs}
     assert seeds[BEYOND_KEY] == seeds["PDFFRT-615"]  # same plant and sensors, other model
+    sens = [r for r in runs if r.plant_pulleys]
+    assert {r.plant_pulleys for r in sens} == {"home_pose", "swivel_axis", "none"}
+    assert all(r.seed == seeds["PDFFRT-615"] and r.controller == "PDFFRT" for r in sens)
 
 
 @pytest.fixture(scope="module")
@@ -83,7 +86,26 @@ def test_metrics_have_the_issue_keys(short_study: tuple[Path, dict]) -> None:
         has_estimate = r["controller"] == "PDFFRT"
         assert (r["mass_estimate_mean_kg"] is not None) == has_estimate
         assert (r["mass_estimate_std_kg"] is not None) == has_estimate
-    assert set(m["drop"]) >= {"mass_before_kg", "mass_after_kg", "settle_time_s"}
+    assert set(m["drop"]) >= {
+        "mass_before_kg",
+        "mass_after_kg",
+        "settle_time_s",
+        "settle_time_to_final_estimate_s",
+    }
+    sens = m["pulley_reference_sensitivity"]
+    assert sens["preset_reference"] == "pulley_centre"
+    assert set(sens["references"]) == {"pulley_centre", "home_pose", "swivel_axis", "none"}
+    fields = {
+        "mass_estimate_mean_kg",
+        "mass_estimate_error_pct",
+        "z_max_mm",
+        "xy_max_mm",
+        "z_rms_mm",
+    }
+    assert all(fields <= set(r) for r in sens["references"].values())
+    sm = m["study_measure"]
+    assert sm["fgm_residual_tolerance_mm"] == 20.0
+    assert 0 <= sm["fgm_samples_over_tolerance"] <= sm["fgm_samples"]
     assert "mass_estimate_std_kg" in m["rotation"]
     assert all({"target", "value", "goal", "met", "paper"} <= set(t) for t in m["targets"])
 
@@ -106,7 +128,42 @@ def test_short_study_physics(short_study: tuple[Path, dict]) -> None:
     assert drop["true_mass_before_kg"] == 615.0 and drop["true_mass_after_kg"] == 366.0
     assert drop["pulley_aware_mass_after_kg"] == pytest.approx(366.0, rel=0.015)
     assert drop["mass_after_kg"] < drop["mass_before_kg"] - 200.0
-    assert drop["settle_time_s"] is not None and drop["settle_time_s"] < 2.0
+    # settle_time_s is to the true new mass; the fixed-exit estimate is biased low (Table 1), so
+    # it settles on its own final value but not within 2 % of 366 kg
+    assert drop["settle_time_to_final_estimate_s"] is not None
+    assert drop["settle_time_to_final_estimate_s"] < 2.0
+    assert drop["mass_after_kg"] < 0.98 * 366.0
+    assert drop["settle_time_s"] is None
+    assert drop["pulley_aware_settle_time_true_mass_s"] is not None
+    # no pulleys in the plant: the fixed-exit model is exact and the study's estimate unbiased
+    none = m["pulley_reference_sensitivity"]["references"]["none"]
+    assert abs(none["mass_estimate_error_pct"]) < 1.0
+    assert (
+        none["mass_estimate_error_pct"]
+        > m["pulley_reference_sensitivity"]["references"]["pulley_centre"][
+            "mass_estimate_error_pct"
+        ]
+    )
     beyond = m["pulley_aware_controller"]
     assert beyond["controller"] == "PDFFRT-pulleys"
     assert abs(beyond["mass_estimate_mean_kg"] / 615.0 - 1.0) < 0.015
+
+
+def test_study_forward_geometry_reports_residuals_instead_of_hiding_them(caroca) -> None:
+    """The study's measure returns the fit residual of every sample: ~0 for lengths of the model
+    itself, large (above the tolerance) for lengths no pose produces."""
+    from cablerobot.parallel.study import FGM_RESIDUAL_TOLERANCE, study_forward_geometry
+
+    rng = np.random.default_rng(5)
+    poses = np.column_stack(
+        [rng.uniform(-0.5, 0.5, (6, 2)), rng.uniform(0.8, 1.5, 6), rng.uniform(-0.05, 0.05, (6, 3))]
+    )
+    lengths = caroca.cable_lengths(poses)
+    fit, res = study_forward_geometry(caroca, lengths, poses[0])
+    np.testing.assert_allclose(fit, poses, atol=1e-7)
+    assert np.all(res < 1e-6)
+    bad = lengths.copy()
+    bad[3, 0] += 0.3  # one cable 30 cm too long: inconsistent
+    _, res_bad = study_forward_geometry(caroca, bad, poses[0])
+    assert res_bad[3] > FGM_RESIDUAL_TOLERANCE
+    assert np.sum(~(res_bad <= FGM_RESIDUAL_TOLERANCE)) == 1

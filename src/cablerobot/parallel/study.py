@@ -43,7 +43,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -88,6 +88,19 @@ DROP_DURATION = 6.0
 BEYOND_KEY = "PDFFRT-pulleys-615"
 #: Samples (control periods) between two forward-geometry solves in the analysis.
 FGM_STRIDE = 5
+#: Residual tolerance (m) of the fixed-exit forward geometric model behind the study's error
+#: measure. Its residual is the part of the encoder lengths no pose of the fixed-exit model
+#: explains: the pulleys' model error (up to 15.6 mm on ``caroca-test`` under the fixed-exit
+#: controllers, 17.6 mm under the pulley-aware one, 3.6 mm in the rotation test, 0.2 mm for the
+#: drop, measured on the study's runs: ``study_measure`` in metrics.json) plus the cables' elastic
+#: stretch and the encoder quantisation (well below 1 mm). 20 mm keeps every sample of the runs and
+#: still rejects a wrong branch or lengths no pose produces; samples above it are counted
+#: (``fgm_samples_over_tolerance``) and left out of the study-measure statistics, never hidden.
+FGM_RESIDUAL_TOLERANCE = 0.02
+#: Plant pulley references of the sensitivity runs (PDFFRT, 615 kg, the seed of PDFFRT-615; the
+#: preset's own reference is PDFFRT-615 itself).
+SENSITIVITY_REFERENCES = ("home_pose", "swivel_axis", "none")
+SENSITIVITY_PREFIX = "PDFFRT-615-plant-"
 
 
 class StudyError(CableRobotError):
@@ -112,6 +125,10 @@ class RunSpec:
         Simulated time (s); None: the whole trajectory.
     seed : int
         Seed of the sensors' random draws.
+    plant_pulleys : str
+        The plant's swivel pulleys: ``""`` the preset's (``pulleys.reference`` of the robot file),
+        ``"pulley_centre"``, ``"home_pose"``, ``"swivel_axis"`` (that reference for the model's
+        exit points A_i), or ``"none"`` (fixed exit points in the plant: the model is exact).
     """
 
     key: str
@@ -120,6 +137,7 @@ class RunSpec:
     total_mass: float
     duration: float | None
     seed: int
+    plant_pulleys: str = ""
 
 
 def study_runs(duration: float | None = None) -> list[RunSpec]:
@@ -136,6 +154,10 @@ def study_runs(duration: float | None = None) -> list[RunSpec]:
         for i, m in enumerate(MASSES)
     ]
     runs.append(RunSpec(BEYOND_KEY, "trajectory", "PDFFRT-pulleys", 615.0, duration, 122))
+    runs += [
+        RunSpec(f"{SENSITIVITY_PREFIX}{ref}", "trajectory", "PDFFRT", 615.0, duration, 122, ref)
+        for ref in SENSITIVITY_REFERENCES
+    ]
     runs.append(RunSpec("rotation", "rotation", "PDFFRT", 366.0, duration, 200))
     drop = (
         DROP_DURATION if duration is None else min(DROP_DURATION, max(duration, DROP_RELEASE + 1.0))
@@ -208,7 +230,6 @@ def analyse_run(spec: RunSpec, result: Any, robot: Any) -> dict[str, Any]:
     dict
         ``metrics`` (floats, JSON-ready) and ``series`` (arrays for the figures).
     """
-    from cablerobot.parallel.forward import forward_geometry
     from cablerobot.parallel.simulation import Plant
 
     gains = robot.control
@@ -222,15 +243,9 @@ def analyse_run(spec: RunSpec, result: Any, robot: Any) -> dict[str, Any]:
     idx = np.arange(0, t.size, FGM_STRIDE)
     # Study's error measure: fixed-exit forward geometric model from the encoder lengths (eq. 13).
     l_zero = robot.cable_lengths(x0)
-    fgm = forward_geometry(
-        robot.exit_points,
-        robot.anchor_points,
-        l_zero + k * q[idx],
-        x0,
-        chain=True,
-        residual_tolerance=1.0,
-    )
-    study_err = fgm - desired[idx]
+    fgm, fgm_residual = study_forward_geometry(robot, l_zero + k * q[idx], x0)
+    fgm_over = ~(fgm_residual <= FGM_RESIDUAL_TOLERANCE)
+    study_err = np.where(fgm_over[:, None], np.nan, fgm - desired[idx])
     # Pulley-aware forward geometry (encoders) and estimator.
     plant = Plant.from_robot(robot, pulleys=True)
     assert plant.pulleys is not None
@@ -268,10 +283,13 @@ def analyse_run(spec: RunSpec, result: Any, robot: Any) -> dict[str, Any]:
         "y_max_mm": float(np.max(np.abs(true_err[:, 1])) * 1e3),
         "xy_max_mm": float(np.max(np.abs(true_err[:, :2])) * 1e3),
         "orientation_max_mrad": float(np.max(np.abs(true_err[:, 3:])) * 1e3),
-        "study_z_rms_mm": float(np.sqrt(np.mean(study_err[:, 2] ** 2)) * 1e3),
-        "study_z_max_mm": float(np.max(np.abs(study_err[:, 2])) * 1e3),
-        "study_z_std_mm": float(np.std(study_err[:, 2]) * 1e3),
-        "study_xy_max_mm": float(np.max(np.abs(study_err[:, :2])) * 1e3),
+        "study_z_rms_mm": float(np.sqrt(np.nanmean(study_err[:, 2] ** 2)) * 1e3),
+        "study_z_max_mm": float(np.nanmax(np.abs(study_err[:, 2])) * 1e3),
+        "study_z_std_mm": float(np.nanstd(study_err[:, 2]) * 1e3),
+        "study_xy_max_mm": float(np.nanmax(np.abs(study_err[:, :2])) * 1e3),
+        "fgm_residual_max_mm": float(np.max(fgm_residual) * 1e3),
+        "fgm_samples": int(fgm_residual.size),
+        "fgm_samples_over_tolerance": int(np.count_nonzero(fgm_over)),
         "tension_min_n": float(np.min(result.tensions)),
         "tension_max_n": float(np.max(result.tensions)),
         "torque_peak_nm": float(np.max(np.abs(result.torques))),
@@ -332,14 +350,81 @@ def analyse_run(spec: RunSpec, result: Any, robot: Any) -> dict[str, Any]:
             "true_mass_before_kg": float(carried[0]),
             "true_mass_after_kg": new_mass,
             "release_time_s": DROP_RELEASE,
-            "settle_time_s": settle_time(t, est, DROP_RELEASE, settled),
-            "settle_time_true_mass_s": settle_time(t, est, DROP_RELEASE, new_mass),
+            "settle_time_s": settle_time(t, est, DROP_RELEASE, new_mass),
+            "settle_time_to_final_estimate_s": settle_time(t, est, DROP_RELEASE, settled),
             "pulley_aware_mass_after_kg": float(np.mean(aware_mass[t[idx] >= t[-1] - 1.0])),
             "pulley_aware_settle_time_true_mass_s": settle_time(
                 t[idx], aware_mass, DROP_RELEASE, new_mass
             ),
         }
     return {"metrics": metrics, "series": series}
+
+
+def study_forward_geometry(
+    robot: Any, lengths: FloatArray, start: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The study's error measure: the fixed-exit forward geometric model (eq. 13) along a record.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+        The controllers' model (fixed exit points).
+    lengths : ndarray, shape (n, m)
+        Encoder lengths ``l_zero + (R / r) q`` (m), in time order.
+    start : ndarray, shape (6,)
+        Pose of the first sample's guess (m, rad); each later solve starts from the previous pose.
+
+    Returns
+    -------
+    poses : ndarray, shape (n, 6)
+        Best-fit poses (m, rad); NaN where the solver did not converge.
+    residuals : ndarray, shape (n,)
+        Length residual of each fit (m), inf where it did not converge. Compare with
+        :data:`FGM_RESIDUAL_TOLERANCE`.
+    """
+    from cablerobot.parallel.forward import ForwardGeometrySolver
+
+    solver = ForwardGeometrySolver(
+        robot.exit_points,
+        robot.anchor_points,
+        initial_guess=start,
+        residual_tolerance=FGM_RESIDUAL_TOLERANCE,
+    )
+    poses = np.full((lengths.shape[0], 6), np.nan)
+    residuals = np.full(lengths.shape[0], np.inf)
+    guess = np.asarray(start, dtype=float)
+    for i, row in enumerate(lengths):
+        res = solver.solve(row, guess, strict=False)
+        if math.isfinite(res.residual) and np.all(np.isfinite(res.pose)):
+            poses[i], residuals[i] = res.pose, res.residual
+            guess = res.pose
+    return poses, residuals
+
+
+def analyse_sensitivity_run(spec: RunSpec, result: Any) -> dict[str, Any]:
+    """Metrics of a pulley-reference sensitivity run: the true-pose errors and the study's
+    (PDFFRT's) mass estimate; no forward geometry (``metrics`` only, no ``series``)."""
+    t = np.asarray(result.time)
+    err = np.asarray(result.pose) - np.asarray(result.desired_pose)
+    est = np.asarray(result.telemetry["mass_estimate"], dtype=float)
+    mean = float(np.nanmean(est))
+    return {
+        "metrics": {
+            "key": spec.key,
+            "kind": "sensitivity",
+            "plant_pulleys": spec.plant_pulleys,
+            "controller": spec.controller,
+            "total_mass_kg": spec.total_mass,
+            "seed": spec.seed,
+            "duration_s": float(t[-1]),
+            "mass_estimate_mean_kg": mean,
+            "mass_estimate_error_pct": (mean / spec.total_mass - 1.0) * 100.0,
+            "z_max_mm": float(np.max(np.abs(err[:, 2])) * 1e3),
+            "xy_max_mm": float(np.max(np.abs(err[:, :2])) * 1e3),
+            "z_rms_mm": float(np.sqrt(np.mean(err[:, 2] ** 2)) * 1e3),
+        },
+        "series": {},
+    }
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
@@ -354,10 +439,13 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     traj = _trajectory(spec.kind)
     controller = make_controller(spec.controller, robot, traj, true_mass=spec.total_mass)
     release = DROP_RELEASE if spec.kind == "drop" else None
+    plant_robot = robot
+    if spec.plant_pulleys not in ("", "none"):
+        plant_robot = replace(robot, pulleys=replace(robot.pulleys, reference=spec.plant_pulleys))
     sim = Simulator(
-        robot,
+        plant_robot,
         payloads=_payloads(robot, spec.total_mass, release),
-        pulleys=True,
+        pulleys=spec.plant_pulleys != "none",
         dt=1e-3,
         control_period=robot.control.period,
         seed=spec.seed,
@@ -369,7 +457,10 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         controller_name=spec.controller,
         trajectory_name=spec.kind,
     )
-    out = analyse_run(spec, result, robot)
+    if spec.plant_pulleys:
+        out = analyse_sensitivity_run(spec, result)
+    else:
+        out = analyse_run(spec, result, robot)
     out["metrics"]["wall_time_s"] = time.perf_counter() - start
     return out
 
@@ -476,8 +567,55 @@ def summarise(results: dict[str, dict[str, Any]]) -> dict[str, Any]:
             }
         )
     out["table1"] = table1
+    analysed = [r["metrics"] for r in results.values() if "fgm_samples" in r["metrics"]]
+    if analysed:
+        out["study_measure"] = {
+            "fgm_residual_tolerance_mm": FGM_RESIDUAL_TOLERANCE * 1e3,
+            "fgm_residual_max_mm": max(r["fgm_residual_max_mm"] for r in analysed),
+            "fgm_samples": sum(r["fgm_samples"] for r in analysed),
+            "fgm_samples_over_tolerance": sum(r["fgm_samples_over_tolerance"] for r in analysed),
+            "fgm_residual_max_mm_by_run": {r["key"]: r["fgm_residual_max_mm"] for r in analysed},
+        }
+    sens = _sensitivity(results)
+    if sens is not None:
+        out["pulley_reference_sensitivity"] = sens
     out["targets"] = _targets(by, out)
     return out
+
+
+def _sensitivity(results: dict[str, dict[str, Any]]) -> dict[str, Any] | None:
+    """PDFFRT at 615 kg with each plant pulley reference (the preset's is PDFFRT-615 itself)."""
+    from cablerobot.robotfile import load_parallel_robot
+
+    base = results.get("PDFFRT-615", {}).get("metrics")
+    if base is None:
+        return None
+    robot = load_parallel_robot("caroca")
+    assert robot.pulleys is not None
+    preset = str(robot.pulleys.reference)
+    fields = (
+        "mass_estimate_mean_kg",
+        "mass_estimate_error_pct",
+        "z_max_mm",
+        "xy_max_mm",
+        "z_rms_mm",
+    )
+    rows: dict[str, Any] = {preset: {k: base[k] for k in fields} | {"run": "PDFFRT-615"}}
+    for ref in SENSITIVITY_REFERENCES:
+        r = results.get(f"{SENSITIVITY_PREFIX}{ref}", {}).get("metrics")
+        if r is not None:
+            rows[ref] = {k: r[k] for k in fields} | {"run": r["key"]}
+    for row in rows.values():
+        row["z_target_met"] = row["z_max_mm"] < 5.0
+        row["xy_target_met"] = row["xy_max_mm"] < 10.0
+        row["table1_bias_reproduced"] = -10.0 <= row["mass_estimate_error_pct"] <= -1.0
+    return {
+        "preset_reference": preset,
+        "controller": "PDFFRT",
+        "total_mass_kg": 615.0,
+        "seed": base["seed"],
+        "references": rows,
+    }
 
 
 def _target(name: str, value: Any, goal: str, met: bool | None, paper: str) -> dict[str, Any]:
@@ -643,20 +781,20 @@ def _targets(by: dict[tuple[str, float], dict[str, Any]], out: dict[str, Any]) -
         st = d["settle_time_s"]
         t.append(
             _target(
-                "M2 drop: settle within 2 % of the settled estimate",
+                "M2 drop: settle within 2 % of the true new mass (fixed exits)",
                 st,
                 "< 2 s",
                 st is not None and st < 2.0,
                 "< 2 s",
             )
         )
-        st2 = d["settle_time_true_mass_s"]
+        st2 = d["settle_time_to_final_estimate_s"]
         t.append(
             _target(
-                "M2 drop: settle within 2 % of the true new mass (fixed exits)",
+                "M2 drop: settle within 2 % of the estimate's own final value (fixed exits)",
                 st2,
-                "< 2 s",
-                st2 is not None and st2 < 2.0,
+                "—",
+                None,
                 "—",
             )
         )
@@ -837,14 +975,57 @@ def _notes(summary: dict[str, Any], bias: dict[str, float], reference: str) -> l
     drop = summary.get("drop")
     if drop is not None:
         notes.append(
-            "M2 drop: settle_time_s is measured from the release until the estimate stays within "
-            f"2 % of its settled value ({drop['mass_after_kg']:.1f} kg, the mean of the last second): "
-            f"{_fmt_s(drop['settle_time_s'])}. Against the true new mass "
-            f"({drop['true_mass_after_kg']:.0f} kg) the fixed-exit estimate is "
-            f"{_fmt_s(drop['settle_time_true_mass_s'])}, being biased as in Table 1; the pulley-aware "
-            f"one settles within 2 % of the true new mass in "
+            "M2 drop: settle_time_s is the time after the release until the estimate stays within "
+            f"2 % of the true new mass ({drop['true_mass_after_kg']:.0f} kg): "
+            f"{_fmt_s(drop['settle_time_s'])} for the study's fixed-exit estimate, which is biased as "
+            f"in Table 1 (it settles at {drop['mass_after_kg']:.1f} kg, the mean of the last second, "
+            "and within 2 % of that own final value in "
+            f"{_fmt_s(drop['settle_time_to_final_estimate_s'])}, settle_time_to_final_estimate_s); "
+            "the pulley-aware estimate settles within 2 % of the true new mass in "
             f"{_fmt_s(drop['pulley_aware_settle_time_true_mass_s'])}."
         )
+    sm = summary.get("study_measure")
+    if sm is not None:
+        notes.append(
+            "The study's error measure solves the fixed-exit forward geometric model from the "
+            f"encoder lengths with a residual tolerance of {sm['fgm_residual_tolerance_mm']:.0f} mm: "
+            "the fixed-exit model cannot explain the pulleys' path lengths exactly, and its largest "
+            f"residual over all runs is {sm['fgm_residual_max_mm']:.1f} mm. "
+            f"{sm['fgm_samples_over_tolerance']} of {sm['fgm_samples']} solves exceed the tolerance "
+            "(they would be left out of the study-measure statistics and counted per run)."
+        )
+    sens = summary.get("pulley_reference_sensitivity")
+    if sens is not None:
+        refs = sens["references"]
+        parts = "; ".join(
+            f"{name}: {r['mass_estimate_mean_kg']:.1f} kg ({r['mass_estimate_error_pct']:+.2f} %), "
+            f"z max {r['z_max_mm']:.1f} mm, x, y max {r['xy_max_mm']:.1f} mm, z RMS "
+            f"{r['z_rms_mm']:.1f} mm"
+            for name, r in refs.items()
+        )
+        home = refs.get("home_pose")
+        line = (
+            "Pulley reference sensitivity (PDFFRT, 615 kg, same seed; the plant's "
+            f"pulleys.reference varied, the controller's fixed-exit model unchanged): {parts}. "
+            f"The preset keeps {sens['preset_reference']} because it reproduces Table 1's "
+            "under-estimate, the study's own explanation of it (the pulleys move the real exit "
+            "points away from the model's)."
+        )
+        if home is not None:
+            z_ok, xy_ok = home["z_target_met"], home["xy_target_met"]
+            line += (
+                " With home_pose (the model's exit points identified with the platform at the "
+                "workspace centre C, as a calibrated robot would) the x, y target is "
+                + ("met" if xy_ok else "not met")
+                + f" ({home['xy_max_mm']:.1f} mm against < 10 mm), the z target "
+                + ("met" if z_ok else "not met")
+                + f" ({home['z_max_mm']:.1f} mm max, {home['z_rms_mm']:.1f} mm RMS, against "
+                "< 5 mm max), and Table 1's bias "
+                + ("remains" if home["table1_bias_reproduced"] else "disappears")
+                + f" ({home['mass_estimate_error_pct']:+.2f} %): the bias and most of the position "
+                "error come from where the model's exit points are taken on the pulleys."
+            )
+        notes.append(line)
     missed = [t["target"] for t in summary["targets"] if t["met"] is False]
     if missed:
         notes.append("Targets not met: " + "; ".join(missed) + ". Each is explained above.")

@@ -370,9 +370,37 @@ def render(
         f"{vec(rot.get('com_estimate_m'))} m, true {vec(rot.get('com_true_m'))} m (Fp).</p>"
         f"<p>M2 drop: estimate {_fmt(drop.get('mass_before_kg'))} kg before, "
         f"{_fmt(drop.get('mass_after_kg'))} kg after (true {_fmt(drop.get('true_mass_before_kg'))} → "
-        f"{_fmt(drop.get('true_mass_after_kg'))} kg); settles within 2 % of its final value "
-        f"{_fmt(drop.get('settle_time_s'), 2)} s after the release (paper: under 2 s).</p>"
+        f"{_fmt(drop.get('true_mass_after_kg'))} kg); within 2 % of the true new mass "
+        f"{_fmt(drop.get('settle_time_s'), 2)} s after the release (settle_time_s; — : never in the "
+        f"record; paper: under 2 s), within 2 % of its own final value after "
+        f"{_fmt(drop.get('settle_time_to_final_estimate_s'), 2)} s; pulley-aware estimate within 2 % "
+        f"of the true new mass after {_fmt(drop.get('pulley_aware_settle_time_true_mass_s'), 2)} s.</p>"
     )
+    sens = summary.get("pulley_reference_sensitivity")
+    sens_html = ""
+    if sens is not None:
+        srows = "".join(
+            f"<tr><td>{html.escape(name)}{' (preset)' if name == sens['preset_reference'] else ''}</td>"
+            f"<td>{_fmt(r['mass_estimate_mean_kg'])}</td><td>{r['mass_estimate_error_pct']:+.2f} %</td>"
+            f"<td>{_fmt(r['z_max_mm'])}</td><td>{_fmt(r['xy_max_mm'])}</td><td>{_fmt(r['z_rms_mm'])}</td>"
+            f"<td>{_fmt(r['z_target_met'])}</td><td>{_fmt(r['xy_target_met'])}</td>"
+            f"<td>{_fmt(r['table1_bias_reproduced'])}</td></tr>"
+            for name, r in sens["references"].items()
+        )
+        sens_html = (
+            "<h2>Pulley reference sensitivity</h2>"
+            "<p>PDFFRT at 615 kg (seed of PDFFRT-615) with the plant's <code>pulleys.reference</code> "
+            "varied (none: fixed exit points in the plant). The controller and the study's estimator "
+            "keep the fixed-exit model. Errors against the true pose (mm).</p>"
+            "<table><tr><th>plant pulleys</th><th>mass est. (kg)</th><th>bias</th><th>z MAX</th>"
+            "<th>xy MAX</th><th>z RMS</th><th>z MAX &lt; 5 mm</th><th>xy MAX &lt; 10 mm</th>"
+            f"<th>Table 1 bias (−1 to −10 %)</th></tr>{srows}</table>"
+            "<p>Why pulley_centre is the preset's default: it is the reference with which the "
+            "simulation reproduces Table 1's under-estimate, the study's own explanation of it (the "
+            "pulleys move the real exit points away from the model's). With home_pose (exit points "
+            "identified at the workspace centre, as a calibrated robot would) the picture changes: "
+            "see the table and the notes.</p>"
+        )
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>CAROCA study reproduced — cablerobot</title>
@@ -401,6 +429,7 @@ geometric model from the encoder lengths) is given beside them.</p>
 <th>ours (fixed exits)</th><th>error</th><th>STD</th><th>pulley-aware</th><th>error</th>
 <th>geometry-only ratio − 1</th></tr>{"".join(t1)}</table>
 {extra}
+{sens_html}
 <h2>Runs</h2>
 <table><tr><th>controller</th><th>kg</th><th>z RMS</th><th>z MAX</th><th>z STD</th><th>xy MAX</th>
 <th>z RMS (FGM)</th><th>z MAX (FGM)</th><th>xy MAX (FGM)</th><th>mass est. (kg)</th><th>tensions (N)</th>
