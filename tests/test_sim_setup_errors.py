@@ -95,7 +95,7 @@ def test_simulate_rejects_bad_payloads(tmp_path, value):
         "simulate", "caroca", "--trajectory", "caroca-test", "--payload", value,
         "--duration", "0.1", "--out", str(tmp_path / "x"),
     )  # fmt: skip
-    _one_error_line(res, "--payload")
+    _one_error_line(res, "--payload" if value != "-5" else "-5")
     assert not (tmp_path / "x").exists()
 
 
@@ -126,3 +126,35 @@ def test_simulate_payload_is_the_studys_plate(caroca):
     assert cli.center_of_mass[2] == pytest.approx(-0.5 - STUDY_PLATE_THICKNESS / 2)
     with pytest.raises(Exception, match="finite value > 0"):
         study_plate(caroca, math.nan)
+
+
+def test_simulate_pdffrt_249_is_the_studys_pdffrt_615_run(tmp_path):
+    """``simulate --payload 249 --controller PDFFRT --seed 122`` reproduces the study's PDFFRT-615
+    run (same plate, controller, plant and seed), here on its first 2 s."""
+    from dataclasses import replace
+
+    from cablerobot.parallel.study import run_one, study_runs
+
+    spec = replace(next(r for r in study_runs() if r.key == "PDFFRT-615"), duration=2.0)
+    study = run_one(spec)["metrics"]
+    res = CliRunner().invoke(
+        main,
+        [
+            "simulate", "caroca", "--trajectory", "caroca-test", "--payload", "249",
+            "--controller", "PDFFRT", "--seed", str(spec.seed), "--duration", "2",
+            "--out", str(tmp_path / "run"), "--json",
+        ],
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    cli = json.loads(res.stdout)["metrics"]
+    for key in ("z_rms_mm", "z_max_mm", "x_max_mm", "y_max_mm", "mass_estimate_mean_kg"):
+        assert cli[key] == pytest.approx(study[key], rel=1e-12), key
+
+
+def test_simulate_unholdable_payload_is_one_clean_error(tmp_path):
+    res = _cli(
+        "simulate", "caroca", "--trajectory", "caroca-test", "--payload", "100000",
+        "--out", str(tmp_path / "x"),
+    )  # fmt: skip
+    _one_error_line(res, "homing pose", "above its tension_max 9200 N")
+    assert not (tmp_path / "x").exists()

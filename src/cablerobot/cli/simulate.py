@@ -132,6 +132,7 @@ def simulate(
         true_mass=sim.body_at(0.0).mass,
         control_period=control_period,
     )
+    sim.homing(np.asarray(traj.sample(0.0).pose, dtype=float))  # a clean error before the bar
     with click.progressbar(length=1000, label="simulating", file=sys.stderr) as bar:
         state = {"shown": 0}
 
