@@ -32,7 +32,8 @@ from cablerobot.parallel.study import RunSpec, reproduce, study_runs
 )
 def command(out: str, duration: float | None, workers: int | None) -> None:
     """Reproduce Picard et al. (ASME IDETC 2018): PD, PDFF, PDFFRT, PDFF+ with 366, 488 and
-    615 kg on the test trajectory, the rotation test and the sudden drop of M2.
+    615 kg on the test trajectory, the rotation test and the sudden drop of M2; beyond the study,
+    PDFFRT on a pulley-aware model and the plant's pulley-reference sensitivity (PDFFRT, 615 kg).
 
     Writes DIR/report.html (self-contained, figures embedded) and DIR/metrics.json.
     """

@@ -11,16 +11,22 @@ controllers' model without them (fixed exit points), like the real robot:
   in Fig. 11;
 - beyond the study, PDFFRT on a pulley-aware model
   (:class:`~cablerobot.parallel.control.controllers.PulleyAwarePDFFRTController`) at 615 kg, with
-  the plant and seed of PDFFRT-615, to separate the controllers from the fixed-exit model's error.
+  the plant and seed of PDFFRT-615, to separate the controllers from the fixed-exit model's error;
+- the pulley-reference sensitivity: PDFFRT at 615 kg, PDFFRT-615's seed, with the plant's
+  ``pulleys.reference`` set to ``home_pose``, ``swivel_axis`` or no pulleys (the preset's
+  ``pulley_centre`` is PDFFRT-615 itself): mass estimate and true-pose errors
+  (``pulley_reference_sensitivity`` in metrics.json).
 
-The payloads are steel plates held flat under the platform (the study's magnets), so M1 and M2 move
-the centre of mass down. Every run has its own fixed seed (sensor calibration errors and noise).
+The payloads are steel plates held flat under the platform (the study's magnets,
+:func:`~cablerobot.parallel.simulation.study_plate`, the same plates as ``simulate --payload``), so
+M1 and M2 move the centre of mass down. Every run has its own fixed seed (sensor calibration errors and noise).
 
 What is measured (:func:`analyse_run`), every control period:
 
 - the pose error against the simulator's *true* pose, and as the study measured it: the
   fixed-exit-point forward geometric model (eq. 13) solved from the encoder lengths
-  ``l_zero + (R / r) q``;
+  ``l_zero + (R / r) q`` (:func:`study_forward_geometry`; residual checked against
+  :data:`FGM_RESIDUAL_TOLERANCE`, samples above it counted and left out);
 - the study's payload estimate (PDFFRT's own, eq. 17 with ``W`` at the desired pose, fixed exit
   points) and, beyond the study, the same filtered estimator fed with the pulley-aware ``W'`` at
   the pose of the pulley-aware forward geometric model (also from the encoders), plus the full 3-D

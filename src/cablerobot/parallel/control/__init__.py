@@ -7,7 +7,8 @@
 - :mod:`~cablerobot.parallel.control.estimation`: payload mass and centre-of-mass estimation from
   cable tensions (the study's eq. 16–17, and the pulley-aware, 3-D extension).
 - :mod:`~cablerobot.parallel.control.controllers`: PD, PDFF, PDFFRT and PDFF+ motor-space
-  controllers on the simulator's interface ``controller(t, measurements) -> torques``.
+  controllers on the simulator's interface ``controller(t, measurements) -> torques``, and the one
+  registry of controllers by name (``CONTROLLERS``, ``make_controller``).
 
 Only the dependency-free modules are imported here, so that :mod:`cablerobot.parallel.robot` can
 import :class:`ControlParameters` without an import cycle.
