@@ -64,3 +64,21 @@ def test_simulate_default_is_the_studys_pd(tmp_path):
     assert (
         "tau_friction" in back.telemetry
     )  # the study's PD compensates friction; motor-pd does not
+
+
+def test_simulate_reaches_every_controller_of_the_registry(tmp_path):
+    """``--controller`` accepts every name of the one registry, including PDFFRT-pulleys."""
+    from cablerobot.parallel.control.controllers import CONTROLLERS
+
+    for name in ("PDFFRT-pulleys", "motor-pd"):
+        assert name in CONTROLLERS
+        res = CliRunner().invoke(
+            main,
+            [
+                "simulate", "caroca", "--trajectory", "caroca-test", "--controller", name,
+                "--payload", "249", "--duration", "0.1", "--out", str(tmp_path / name), "--json",
+            ],
+        )  # fmt: skip
+        assert res.exit_code == 0, res.output
+        back = SimulationResult.load(tmp_path / name / "result.npz")
+        assert back.metadata["controller"] == name
