@@ -125,7 +125,7 @@ def test_other_geometries_agree(caroca, name):
     start = np.asarray(robot.home_pose, dtype=float)
     end = start + np.array([0.05, -0.04, 0.03, 0.02, -0.03, 0.04])
     path = QuinticPath([start, end], 2.0)
-    falls = name.startswith("fully-constrained")
+    falls = name in ("crossed-8", "cube-7")  # not in static equilibrium at home: they fall
     cmp = compare_open_loop(robot, path, integrator="Euler", allow_unbalanced_start=falls)
     assert np.max(np.abs(cmp.pose_mujoco[-1] - cmp.pose_mujoco[0])) > 0.01  # it moved
     # rounding differences grow a little in the undamped oscillations (measured: ≤ 3e-9)

@@ -85,7 +85,7 @@ def test_export_mjcf_refuses_unholdable_and_nan_poses(tmp_path):
     high = _cli("export-mjcf", "caroca", "-o", str(out), "--pose", "0", "0", "4", "0", "0", "0")
     _one_error_line(high, "homing pose", "cannot hold")
     nan = _cli("export-mjcf", "caroca", "-o", str(out), "--pose", "0", "0", "nan", "0", "0", "0")
-    _one_error_line(nan, "6 finite values")
+    _one_error_line(nan, "--pose", "must be finite")
     assert not out.exists()
 
 
