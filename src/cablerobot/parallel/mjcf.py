@@ -194,7 +194,13 @@ class MujocoCables:
         timestep: float = 1e-3,
         integrator: str = "RK4",
     ) -> None:
-        import mujoco
+        try:
+            import mujoco
+        except ImportError as exc:
+            raise CableRobotError(
+                "stepping the MuJoCo model needs the mujoco package: "
+                "pip install 'cablerobot[mujoco]'"
+            ) from exc
 
         if robot.cable_model is None:
             raise CableRobotError(f"robot {robot.name!r} has no cable_model section")
