@@ -103,8 +103,23 @@ def _gemm_operator(a: FloatArray, b: FloatArray) -> FloatArray:
     return k
 
 
+class _Scratch:
+    """Work arrays of one chunk, allocated once per call and reused by every chunk (fresh
+    allocations of this size would be page-faulted in anew for each chunk)."""
+
+    def __init__(self, m: int, n: int) -> None:
+        self.cols = np.empty((13, n))
+        self.cols[12] = 1.0
+        self.qv = np.empty((6 * m, n))
+        self.tmp = np.empty((m, n))
+
+
 def _kernel(
-    operator: FloatArray, pose: FloatArray, lengths: FloatArray, wrench: FloatArray
+    operator: FloatArray,
+    pose: FloatArray,
+    lengths: FloatArray,
+    wrench: FloatArray,
+    scratch: _Scratch,
 ) -> None:
     """Fill the outputs for a chunk of poses ``pose`` of shape (n, 6).
 
@@ -117,35 +132,40 @@ def _kernel(
     cr, sr = np.cos(pose[:, 3]), np.sin(pose[:, 3])
     cp, sp = np.cos(pose[:, 4]), np.sin(pose[:, 4])
     cy, sy = np.cos(pose[:, 5]), np.sin(pose[:, 5])
-    cols = np.empty((13, n))
+    cols = scratch.cols[:, :n]
     spcr, spsr = sp * cr, sp * sr
-    cols[0] = cy * cp
-    cols[1] = cy * spsr - sy * cr
-    cols[2] = cy * spcr + sy * sr
-    cols[3] = sy * cp
-    cols[4] = sy * spsr + cy * cr
-    cols[5] = sy * spcr - cy * sr
-    cols[6] = -sp
-    cols[7] = cp * sr
-    cols[8] = cp * cr
+    np.multiply(cy, cp, out=cols[0])
+    np.subtract(cy * spsr, sy * cr, out=cols[1])
+    np.add(cy * spcr, sy * sr, out=cols[2])
+    np.multiply(sy, cp, out=cols[3])
+    np.add(sy * spsr, cy * cr, out=cols[4])
+    np.subtract(sy * spcr, cy * sr, out=cols[5])
+    np.negative(sp, out=cols[6])
+    np.multiply(cp, sr, out=cols[7])
+    np.multiply(cp, cr, out=cols[8])
     cols[9:12] = pose[:, :3].T
-    cols[12] = 1.0
-    qv = (operator @ cols).reshape(6, m, n)
+    qv = np.matmul(operator, cols, out=scratch.qv[:, :n]).reshape(6, m, n)
+    tmp = scratch.tmp[:, :n]
     v = qv[3:]
     np.multiply(v[0], v[0], out=lengths)
-    lengths += v[1] * v[1]
-    lengths += v[2] * v[2]
+    np.multiply(v[1], v[1], out=tmp)
+    lengths += tmp
+    np.multiply(v[2], v[2], out=tmp)
+    lengths += tmp
     np.sqrt(lengths, out=lengths)
     units = wrench[:3]
     np.divide(v, lengths, out=units)
     qx, qy, qz = qv[:3]
     ux, uy, uz = units
     np.multiply(qy, uz, out=wrench[3])
-    wrench[3] -= qz * uy
+    np.multiply(qz, uy, out=tmp)
+    wrench[3] -= tmp
     np.multiply(qz, ux, out=wrench[4])
-    wrench[4] -= qx * uz
+    np.multiply(qx, uz, out=tmp)
+    wrench[4] -= tmp
     np.multiply(qx, uy, out=wrench[5])
-    wrench[5] -= qy * ux
+    np.multiply(qy, ux, out=tmp)
+    wrench[5] -= tmp
 
 
 def _rotation(roll: float, pitch: float, yaw: float) -> FloatArray:
@@ -232,9 +252,10 @@ def inverse_geometry(
     lengths = np.empty((m, n))
     wrench = np.empty((6, m, n))
     operator = _gemm_operator(a, b)
+    scratch = _Scratch(m, min(n, CHUNK))
     for s in range(0, n, CHUNK):
         e = min(s + CHUNK, n)
-        _kernel(operator, flat[s:e], lengths[:, s:e], wrench[..., s:e])
+        _kernel(operator, flat[s:e], lengths[:, s:e], wrench[..., s:e], scratch)
     return CableGeometry(
         pose=x,
         anchor_points=b,
