@@ -15,7 +15,7 @@ from typing import Any
 import click
 import numpy as np
 
-from cablerobot.cli.common import echo_json, json_option
+from cablerobot.cli.common import FiniteFloat, echo_json, json_option
 from cablerobot.cli.varargs import VariadicOption, parse_floats
 from cablerobot.continuum import kinematics
 from cablerobot.continuum.errors import ContinuumError
@@ -46,41 +46,6 @@ degrees_option = click.option(
     is_flag=True,
     help="Read the typed angles (--phi, --angles) in degrees; outputs stay in radians.",
 )
-
-
-class FiniteFloat(click.ParamType[float]):
-    """A float that must be finite (``nan`` and ``inf`` are refused), optionally bounded below.
-
-    Parameters
-    ----------
-    minimum : float, optional
-        Smallest accepted value.
-    open_minimum : bool
-        Refuse the minimum itself (``value > minimum``).
-    """
-
-    name = "float"
-
-    def __init__(self, minimum: float | None = None, *, open_minimum: bool = False) -> None:
-        self.minimum = minimum
-        self.open_minimum = open_minimum
-
-    def convert(
-        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
-    ) -> float:
-        """Parse ``value``; fail with one message naming it and the expectation."""
-        try:
-            out = float(value)
-        except (TypeError, ValueError):
-            self.fail(f"{value!r} is not a number", param, ctx)
-        if not math.isfinite(out):
-            self.fail(f"{value!r} is not a finite number", param, ctx)
-        if self.minimum is not None and (
-            out < self.minimum or (self.open_minimum and out == self.minimum)
-        ):
-            op = ">" if self.open_minimum else ">="
-            self.fail(f"{out:g} is not {op} {self.minimum:g}", param, ctx)
-        return out
 
 
 def _finite_result(**values: Any) -> None:
@@ -119,13 +84,13 @@ def cc() -> None:
 )
 @click.option(
     "--length",
-    type=FiniteFloat(0.0, open_minimum=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=None,
     help="Backbone length L (m): also check that an inextensible backbone reaches the point.",
 )
 @click.option(
     "--tolerance",
-    type=FiniteFloat(0.0, open_minimum=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=kinematics.REACH_TOLERANCE,
     show_default=True,
     help="Largest accepted |s − L| (m) with --length.",
@@ -167,13 +132,13 @@ _phi_option = click.option(
 )
 _length_option = click.option(
     "--length",
-    type=FiniteFloat(0.0),
+    type=FiniteFloat(min=0.0),
     required=True,
     help="Arc length s (m).",
 )
 _cable_length_option = click.option(
     "--length",
-    type=FiniteFloat(0.0, open_minimum=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     required=True,
     help="Arc length s (m), > 0.",
 )
@@ -205,7 +170,7 @@ def fk(kappa: float, phi: float, length: float, degrees: bool, as_json: bool) ->
 @_cable_length_option
 @click.option(
     "--radius",
-    type=FiniteFloat(0.0, open_minimum=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     required=True,
     help="Distance d of the cables from the backbone (m).",
 )
@@ -280,7 +245,7 @@ def _tensions(robot: ContinuumRobot, values: tuple[str, ...]) -> np.ndarray:
 @_tensions_option
 @click.option(
     "--mu",
-    type=FiniteFloat(0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     help="Friction coefficient; default the robot's (0: frictionless).",
 )
@@ -334,7 +299,7 @@ def statics(
 )
 @click.option(
     "--max-tension",
-    type=FiniteFloat(0.0, open_minimum=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     required=True,
     help="Largest base tension of the cycle (N).",
 )
@@ -347,7 +312,7 @@ def statics(
 )
 @click.option(
     "--mu",
-    type=FiniteFloat(0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     help="Friction coefficient; default the robot's.",
 )

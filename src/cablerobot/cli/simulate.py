@@ -8,6 +8,7 @@ import sys
 import click
 
 from cablerobot.cli.common import (
+    FiniteFloat,
     degrees_option,
     echo_json,
     json_option,
@@ -25,7 +26,7 @@ from cablerobot.parallel.control.controllers import CONTROLLERS
 )
 @click.option(
     "--payload",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=0.0,
     show_default=True,
     help="Mass of the study's steel plate carried under the platform (kg; 40 mm × 1.0 m, upper "
@@ -33,14 +34,14 @@ from cablerobot.parallel.control.controllers import CONTROLLERS
 )
 @click.option(
     "--pick-at",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=0.0,
     show_default=True,
     help="Time the payload is picked (s).",
 )
 @click.option(
     "--drop-at",
-    type=click.FloatRange(min=0.0),
+    type=FiniteFloat(min=0.0),
     default=None,
     help="Time the payload is released (s).",
 )
@@ -62,21 +63,21 @@ from cablerobot.parallel.control.controllers import CONTROLLERS
 )
 @click.option(
     "--dt",
-    type=click.FloatRange(min=0.0, min_open=True, max=1e-3),
+    type=FiniteFloat(min=0.0, min_open=True, max=1e-3),
     default=1e-3,
     show_default=True,
     help="Physics step (s).",
 )
 @click.option(
     "--control-period",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=0.01,
     show_default=True,
     help="Control period (s).",
 )
 @click.option(
     "--duration",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=None,
     help="Simulated time (s); default the trajectory's.",
 )
@@ -188,7 +189,7 @@ def simulate(
 @degrees_option
 @click.option(
     "--timestep",
-    type=click.FloatRange(min=0.0, min_open=True),
+    type=FiniteFloat(min=0.0, min_open=True),
     default=1e-3,
     show_default=True,
     help="MuJoCo time step (s).",
