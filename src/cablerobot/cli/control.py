@@ -34,7 +34,7 @@ from cablerobot.parallel.control.estimation import estimate_payload_study
 def estimate_payload(
     robot: str, pose: tuple[float, ...], tensions: tuple[str, ...], degrees: bool, as_json: bool
 ) -> None:
-    """The study's payload estimator (eq. 17): mass and centre of mass from one set of tensions.
+    """Payload mass and centre of mass from one set of tensions (the study's eq. 17 estimator).
 
     W is built at the given pose with the robot's fixed exit points; the least squares solves
     W t + [0, 0, −m g, −m g y_G, m g x_G, 0] = 0 for (m, m x_G, m y_G). z_G is not observable from
