@@ -35,19 +35,26 @@ __all__ = ["advance", "cable_forces", "update_pulleys"]
 _jit: Any = numba.njit(cache=True, fastmath=False, error_model="numpy")
 
 
+def _quat_matrix(qw, qx, qy, qz):  # type: ignore[no-untyped-def]
+    """Entries of ``bRp`` (row-major) from a unit quaternion ``[w, x, y, z]``."""
+    return (
+        1.0 - 2.0 * (qy * qy + qz * qz),
+        2.0 * (qx * qy - qw * qz),
+        2.0 * (qx * qz + qw * qy),
+        2.0 * (qx * qy + qw * qz),
+        1.0 - 2.0 * (qx * qx + qz * qz),
+        2.0 * (qy * qz - qw * qx),
+        2.0 * (qx * qz - qw * qy),
+        2.0 * (qy * qz + qw * qx),
+        1.0 - 2.0 * (qx * qx + qy * qy),
+    )
+
+
 def _update_pulleys(state, b_p, a_t, k_t, rho, a_eff, arc, lens):  # type: ignore[no-untyped-def]
     """Step 1: real exit points ``a_eff`` and arcs ``arc`` for the current pose; ``lens[0]`` keeps
     ``L0 − ρβ``."""
     qw, qx, qy, qz = state[3], state[4], state[5], state[6]
-    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-    r01 = 2.0 * (qx * qy - qw * qz)
-    r02 = 2.0 * (qx * qz + qw * qy)
-    r10 = 2.0 * (qx * qy + qw * qz)
-    r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
-    r12 = 2.0 * (qy * qz - qw * qx)
-    r20 = 2.0 * (qx * qz - qw * qy)
-    r21 = 2.0 * (qy * qz + qw * qx)
-    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_matrix(qw, qx, qy, qz)
     for i in range(b_p.shape[1]):
         bx, by, bz = b_p[0, i], b_p[1, i], b_p[2, i]
         # A − B
@@ -79,15 +86,7 @@ def _cable_forces(state, b_p, a_eff, lens, ds, ea, ca, dt, tens, wrench):  # typ
     qw, qx, qy, qz = state[3], state[4], state[5], state[6]
     vx, vy, vz = state[7], state[8], state[9]
     wx, wy, wz = state[10], state[11], state[12]
-    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-    r01 = 2.0 * (qx * qy - qw * qz)
-    r02 = 2.0 * (qx * qz + qw * qy)
-    r10 = 2.0 * (qx * qy + qw * qz)
-    r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
-    r12 = 2.0 * (qy * qz - qw * qx)
-    r20 = 2.0 * (qx * qz - qw * qy)
-    r21 = 2.0 * (qy * qz + qw * qx)
-    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_matrix(qw, qx, qy, qz)
     fx = fy = fz = mx = my = mz = 0.0
     inv_dt = 1.0 / dt
     for i in range(b_p.shape[1]):
@@ -166,15 +165,7 @@ def _advance(  # type: ignore[no-untyped-def]
         qw, qx, qy, qz = state[3], state[4], state[5], state[6]
         vx, vy, vz = state[7], state[8], state[9]
         wx, wy, wz = state[10], state[11], state[12]
-        r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-        r01 = 2.0 * (qx * qy - qw * qz)
-        r02 = 2.0 * (qx * qz + qw * qy)
-        r10 = 2.0 * (qx * qy + qw * qz)
-        r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
-        r12 = 2.0 * (qy * qz - qw * qx)
-        r20 = 2.0 * (qx * qz - qw * qy)
-        r21 = 2.0 * (qy * qz + qw * qx)
-        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_matrix(qw, qx, qy, qz)
         cx = r00 * cxp + r01 * cyp + r02 * czp
         cy = r10 * cxp + r11 * cyp + r12 * czp
         cz = r20 * cxp + r21 * cyp + r22 * czp
@@ -225,8 +216,9 @@ def _advance(  # type: ignore[no-untyped-def]
         state[10], state[11], state[12] = wx, wy, wz
 
 
-#: Compiled kernels (numba, cached on disk beside this module after the first call); `_advance`
-#: calls the compiled helpers by these names, resolved when it is compiled.
+#: Compiled kernels (numba, cached on disk beside this module after the first call); the kernels
+#: call the compiled helpers by these names, resolved when they are compiled.
+quat_matrix: Any = _jit(_quat_matrix)
 update_pulleys: Any = _jit(_update_pulleys)
 cable_forces: Any = _jit(_cable_forces)
 advance: Any = _jit(_advance)
